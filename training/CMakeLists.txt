@@ -6,6 +6,8 @@ add_library(mpos_training
   src/number_text.cpp
   src/observability.cpp
   src/report.cpp
+  src/response_fit.cpp
+  src/solve_variants.cpp
   src/solve_deltas.cpp
   src/solver.cpp
   src/tall_qr.cpp

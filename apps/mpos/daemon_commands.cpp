@@ -1,11 +1,90 @@
 #include "daemon_commands.hpp"
 
+#include <chrono>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
 
 #include "control_socket.hpp"
 #include "exit_codes.hpp"
 
 namespace mpos::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Polls `request` until `finished` says so or the timeout passes; returns the last reply.
+template <typename Finished>
+nlohmann::json poll(const DaemonArgs& args, const std::string& request, Finished finished) {
+  const auto until = Clock::now() + std::chrono::duration<double>(args.timeout_s);
+  while (true) {
+    const nlohmann::json j = nlohmann::json::parse(daemon::control_request(args.socket, request));
+    if (finished(j) || Clock::now() > until) {
+      return j;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+int train(const DaemonArgs& args) {
+  const std::string reply =
+      daemon::control_request(args.socket, args.force ? "train force" : "train");
+  std::cerr << reply << "\n";
+  if (reply.rfind("error", 0) == 0) {
+    return kExitFailure;
+  }
+  const nlohmann::json t = poll(
+      args, "training", [](const nlohmann::json& j) { return j.value("state", "") != "running"; });
+  const std::string state = t.value("state", "");
+  if (state == "running") {
+    std::cerr << "mpos train: still running after " << args.timeout_s << " s\n";
+    return kExitFailure;
+  }
+  if (state != "done") {
+    std::cerr << "mpos train: " << t.value("error", "failed") << "\n";
+    return kExitFailure;
+  }
+  std::cout << t.value("report", "");
+  std::cout << "trace: " << t.value("trace", "") << "\nmodel: " << t.value("model", "") << "\n";
+  if (t.contains("response")) {
+    std::cout << "robot response: dead time " << t["response"].value("delay_cycles", 0)
+              << " cycles, lag " << t["response"].value("lag_s", 0.0) * 1000.0 << " ms\n";
+  }
+  if (!t.value("activated", false)) {
+    std::cout << "not activated: " << t.value("verdict", "") << " (use --force)\n";
+    return kExitNoSolution;
+  }
+  std::cout << "activated\n";
+  return kExitOk;
+}
+
+int position_and_wait(const DaemonArgs& args) {
+  const std::string reply = daemon::control_request(args.socket, "position");
+  if (reply.rfind("error", 0) == 0) {
+    std::cerr << reply << "\n";
+    return kExitFailure;
+  }
+  const auto start = Clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // let the request take effect
+  const nlohmann::json s = poll(args, "status", [](const nlohmann::json& j) {
+    const std::string state = j.value("state", "");
+    return state == "done" || state == "fault" || state == "idle";
+  });
+  const double took = std::chrono::duration<double>(Clock::now() - start).count();
+  const std::string state = s.value("state", "");
+  std::cout << state << " after about " << took << " s";
+  if (state == "fault") {
+    std::cout << ": " << s.value("fault", "");
+    if (s.contains("fault_dof")) {
+      std::cout << " (" << s["fault_dof"].get<std::string>() << ")";
+    }
+  }
+  std::cout << "\n";
+  return state == "done" ? kExitOk : kExitFailure;
+}
+
+}  // namespace
 
 std::vector<CLI::App*> add_daemon_commands(CLI::App& app, DaemonArgs& args) {
   const std::pair<const char*, const char*> commands[] = {
@@ -13,6 +92,8 @@ std::vector<CLI::App*> add_daemon_commands(CLI::App& app, DaemonArgs& args) {
       {"stop", "Stop any motion: zero corrections from now on"},
       {"track", "Follow the part without end (a moving conveyor)"},
       {"position", "Correct until every DOF is within tolerance for the hold time"},
+      {"train", "Train: move the robot along each DOF, record the trace, solve and activate"},
+      {"model", "Show the active model, its drop models and their J (JSON)"},
       {"shutdown", "Ask mposd to exit cleanly"},
   };
   std::vector<CLI::App*> out;
@@ -21,13 +102,26 @@ std::vector<CLI::App*> add_daemon_commands(CLI::App& app, DaemonArgs& args) {
     cmd->add_option("--socket", args.socket, "mposd's control socket")->capture_default_str();
     out.push_back(cmd);
   }
+  out[3]->add_flag("--wait", args.wait, "Wait until positioning is done (exit 0) or faults (1)");
+  out[3]->add_option("--timeout", args.timeout_s, "Seconds to wait")->capture_default_str();
+  out[4]->add_flag("--force", args.force, "Activate the model even if its R² is too low");
+  out[4]->add_option("--timeout", args.timeout_s, "Seconds to wait")->capture_default_str();
   return out;
 }
 
 int run_daemon_command(const std::string& name, const DaemonArgs& args) {
   try {
+    if (name == "train") {
+      return train(args);
+    }
+    if (name == "position" && args.wait) {
+      return position_and_wait(args);
+    }
     const std::string reply = daemon::control_request(args.socket, name);
     std::cout << reply;
+    if (reply.empty() || reply.back() != '\n') {
+      std::cout << "\n";
+    }
     return reply.rfind("error", 0) == 0 ? kExitFailure : kExitOk;
   } catch (const std::exception& e) {
     std::cerr << "mpos " << name << ": " << e.what() << "\n";

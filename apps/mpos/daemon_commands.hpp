@@ -1,6 +1,6 @@
 #pragma once
 // The mpos commands that talk to a running mposd through its control socket:
-// status, stop, track, position, shutdown.
+// status, stop, track, position, train, model, shutdown.
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -9,13 +9,17 @@ namespace mpos::cli {
 
 struct DaemonArgs {
   std::string socket = "/run/mpos/mposd.sock";
+  bool force = false;        // train: activate even a model below the minimum R²
+  bool wait = false;         // position: wait for done or fault
+  double timeout_s = 120.0;  // train / position --wait: give up after this long
 };
 
 // Registers the subcommands; returns them so main can tell which was parsed.
 std::vector<CLI::App*> add_daemon_commands(CLI::App& app, DaemonArgs& args);
 
 // Sends the subcommand's request; prints the reply. 0 when mposd said ok, 1 when it said error
-// or could not be reached.
+// or could not be reached; train: 3 when the model was not good enough to activate; position
+// --wait: 1 on a fault or timeout.
 int run_daemon_command(const std::string& name, const DaemonArgs& args);
 
 }  // namespace mpos::cli

@@ -8,12 +8,15 @@ target_link_libraries(mpos_control PRIVATE mpos_warnings)
 add_library(mposd_core STATIC
   active_model_builder.cpp
   daemon.cpp
+  daemon_models.cpp
   daemon_config.cpp
+  training_session.cpp
   yaml_reader.cpp)
 target_include_directories(mposd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mposd_core
   PUBLIC mpos_control mpos_training mpos_hal mpos_rt mpos_rt_stages mpos_rsi_link mpos_udp mpos_replay yaml-cpp
-  PRIVATE mpos_warnings nlohmann_json::nlohmann_json)
+         nlohmann_json::nlohmann_json
+  PRIVATE mpos_warnings)
 
 add_executable(mposd main.cpp)
 target_link_libraries(mposd PRIVATE mposd_core CLI11::CLI11 mpos_warnings)

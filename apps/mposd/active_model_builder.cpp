@@ -1,14 +1,39 @@
 #include "active_model_builder.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace mpos::daemon {
 
-rt::LoopParams loop_params(const config::DaemonConfig& cfg) {
+namespace {
+
+void fill_variant(rt::ModelVariant& v, const ModelVariantSolution& s) {
+  v.observable = s.observable;
+  v.blind_dof = s.blind_dof;
+  v.jacobian.setZero();
+  if (s.observable) {
+    v.jacobian.topLeftCorner(s.jacobian.rows(), s.jacobian.cols()) = s.jacobian;
+  }
+}
+
+}  // namespace
+
+rt::LoopParams loop_params(const config::DaemonConfig& cfg, const Model* model) {
   rt::LoopParams p;
   p.cycle_s = cfg.robot.cycle_ms / 1000.0;
+  p.controller = cfg.controller.kind == config::ControllerKind::kPredictive
+                     ? rt::ControllerKind::kPredictive
+                     : rt::ControllerKind::kProportional;
   p.kp = cfg.controller.kp;
+  p.gain = cfg.controller.gain;
+  p.delay_cycles = cfg.controller.delay_cycles;
+  p.lag_s = cfg.controller.lag_ms / 1000.0;
+  if (model != nullptr && model->response &&
+      std::abs(model->response->cycle_s - p.cycle_s) < 1e-6) {
+    p.delay_cycles = model->response->delay_cycles;
+    p.lag_s = model->response->lag_s;
+  }
   p.max_speed_mm_s = cfg.controller.max_speed_mm_s;
   p.max_speed_deg_s = cfg.controller.max_speed_deg_s;
   p.max_step_mm = cfg.limits.max_step_mm;
@@ -17,14 +42,18 @@ rt::LoopParams loop_params(const config::DaemonConfig& cfg) {
   p.max_offset_deg = cfg.limits.max_offset_deg;
   p.max_rate_mm_s = cfg.limits.max_rate_mm_s;
   p.max_rate_deg_s = cfg.limits.max_rate_deg_s;
+  p.tolerance_mm = cfg.positioning.tolerance_mm;
+  p.tolerance_deg = cfg.positioning.tolerance_deg;
+  p.hold_s = cfg.positioning.hold_ms / 1000.0;
+  p.timeout_s = cfg.positioning.timeout_s;
   return p;
 }
 
-rt::ActiveModel build_active_model(const Model& model, const config::DaemonConfig& cfg,
-                                   std::uint64_t version) {
-  rt::ActiveModel a;
+void build_active_model(const Model& model, const config::DaemonConfig& cfg, std::uint64_t version,
+                        const std::vector<ModelVariantSolution>& without, rt::ActiveModel& a) {
+  a = rt::ActiveModel{};
   a.version = version;
-  a.params = loop_params(cfg);
+  a.params = loop_params(cfg, &model);
   if (model.signals.size() > kMaxSignals || model.dofs.size() > kMaxDofs) {
     throw std::invalid_argument("the model has more signals or DOFs than mposd holds");
   }
@@ -50,7 +79,15 @@ rt::ActiveModel build_active_model(const Model& model, const config::DaemonConfi
     a.dof[j] = d;
   }
   a.jacobian.topLeftCorner(model.jacobian.rows(), model.jacobian.cols()) = model.jacobian;
-  return a;
+  for (std::size_t i = 0; i < without.size() && i < model.signals.size(); ++i) {
+    fill_variant(a.without[i], without[i]);
+  }
+}
+
+void set_mask_variant(rt::ActiveModel& model, std::uint64_t mask,
+                      const ModelVariantSolution& variant) {
+  model.mask = mask;
+  fill_variant(model.mask_variant, variant);
 }
 
 }  // namespace mpos::daemon

@@ -54,6 +54,10 @@ const char* event_name(rt::RtEvent::Kind k) {
       return "robot restarted RSI";
     case rt::RtEvent::Kind::kFault:
       return "fault";
+    case rt::RtEvent::Kind::kModelSwitch:
+      return "model switch";
+    case rt::RtEvent::Kind::kState:
+      return "state";
   }
   return "event";
 }
@@ -117,6 +121,7 @@ Daemon::Daemon(config::DaemonConfig cfg) : cfg_(std::move(cfg)) {
   pc.rsi.status_output = output_index(lc.output_tags, cfg_.robot.status_tag);
   pc.rsi.done_output = output_index(lc.output_tags, cfg_.robot.done_tag);
   pc.rsi.fault_output = output_index(lc.output_tags, cfg_.robot.fault_tag);
+  pc.request_tag = output_index(cfg_.robot.input_tags, cfg_.robot.request_tag);
   pipeline_ = std::make_unique<rt::Pipeline>(pc, *link_, acquisition_);
 
   bool any_rsi = false;
@@ -158,14 +163,6 @@ Daemon::~Daemon() {
   }
 }
 
-void Daemon::load_model(const std::string& path) {
-  const Model model = read_model(path);
-  pipeline_->publish_model(build_active_model(model, cfg_, ++model_version_));
-  model_path_ = path;
-  std::cerr << "mposd: model " << path << " active (" << model.signals.size() << " signals, "
-            << model.dofs.size() << " DOFs, R² " << model.r2_total << ")\n";
-}
-
 std::string Daemon::status_json() {
   const rt::LinkCounters& c = pipeline_->link_counters();
   const rt::CorrectionCommand cmd = pipeline_->last_command();
@@ -177,6 +174,35 @@ std::string Daemon::status_json() {
   j["robot_connected"] = pipeline_->link_connected();
   j["model"] = model_path_;
   j["model_version"] = model_version_;
+  j["model_variant"] = cmd.model_variant == rt::kFullModelVariant   ? std::string("full")
+                       : cmd.model_variant == rt::kMaskModelVariant ? std::string("mask")
+                       : cmd.model_variant == rt::kNoModelVariant
+                           ? std::string("none")
+                           : "without " + (model_ && cmd.model_variant - 1U < model_->signals.size()
+                                               ? model_->signals[cmd.model_variant - 1U]
+                                               : std::string("?"));
+  j["ipoc"] = cmd.ipoc;
+  nlohmann::json invalid = nlohmann::json::array();
+  for (std::size_t i = 0; model_ && i < model_->signals.size(); ++i) {
+    if ((cmd.invalid_mask >> i) & 1U) {
+      invalid.push_back(model_->signals[i]);
+    }
+  }
+  j["invalid_signals"] = invalid;
+  if (cmd.fault == rt::FaultCode::kUnobservable) {
+    j["fault_dof"] = std::string(dof_name(static_cast<Dof>(cmd.fault_detail)));
+  }
+  if (active_) {
+    const rt::LoopParams& p = active_->params;
+    j["controller"] = {
+        {"kind", p.controller == rt::ControllerKind::kPredictive ? "predictive" : "proportional"},
+        {"kp", p.kp},
+        {"gain", p.gain},
+        {"delay_cycles", p.delay_cycles},
+        {"lag_s", p.lag_s}};
+  }
+  j["training"] = training_status_;
+  j["history"] = nlohmann::json(std::vector<nlohmann::json>(history_.begin(), history_.end()));
   nlohmann::json dr;
   nlohmann::json offset;
   for (std::size_t d = 0; d < kMaxDofs; ++d) {
@@ -202,6 +228,7 @@ std::string Daemon::status_json() {
                    {"restarts", c.restarts.load()},
                    {"silences", c.silences.load()},
                    {"ring_drops", pipeline_->ring_drops()},
+                   {"training_drops", pipeline_->training_drops()},
                    {"compute_overruns", pipeline_->compute_overruns()},
                    {"acquisition_overruns", pipeline_->acquisition_overruns()}};
   j["latency"] = {{"answer", latency_json(pipeline_->answer_latency())},
@@ -230,21 +257,85 @@ std::string Daemon::handle(const std::string& request) {
   if (request == "position") {
     return ask(rt::LoopRequest::kPosition, "positioning");
   }
+  if (request == "train" || request == "train force") {
+    return start_training(request == "train force");
+  }
+  if (request == "training") {
+    return training_status_.dump(2);
+  }
+  if (request == "model") {
+    return model_json().dump(2);
+  }
   if (request == "shutdown") {
     shutdown_requested_ = true;
     return "ok: shutting down";
   }
-  return "error: unknown request '" + request + "' (ping, status, stop, track, position, shutdown)";
+  return "error: unknown request '" + request +
+         "' (ping, status, stop, track, position, train, train force, training, "
+         "model, shutdown)";
+}
+
+std::string Daemon::variant_name(std::uint32_t variant) const {
+  if (variant == rt::kFullModelVariant) {
+    return "the full model";
+  }
+  if (variant == rt::kMaskModelVariant) {
+    return "the model re-solved for the lost signals";
+  }
+  if (variant == rt::kNoModelVariant) {
+    return "no model (waiting for a re-solve)";
+  }
+  const std::size_t i = variant - 1U;
+  return "the model without " +
+         (model_ && i < model_->signals.size() ? model_->signals[i] : std::to_string(i));
 }
 
 void Daemon::log_events() {
   rt::RtEvent e;
   while (pipeline_->pop_event(e)) {
-    std::cerr << "mposd: " << event_name(e.kind) << ": " << e.detail;
-    if (e.value != 0) {
-      std::cerr << " (" << e.value << ")";
+    nlohmann::json h = {{"ipoc", e.value}, {"t_ns", e.at_ns}};
+    switch (e.kind) {
+      case rt::RtEvent::Kind::kModelSwitch:
+        std::cerr << "mposd: IPOC " << e.value << ": switched to " << variant_name(e.code) << "\n";
+        h["event"] = "model_switch";
+        h["variant"] = variant_name(e.code);
+        h["invalid_mask"] = e.mask;
+        break;
+      case rt::RtEvent::Kind::kFault: {
+        const auto code = static_cast<rt::FaultCode>(e.code);
+        std::cerr << "mposd: IPOC " << e.value << ": fault " << rt::to_string(code);
+        h["event"] = "fault";
+        h["fault"] = rt::to_string(code);
+        if (code == rt::FaultCode::kUnobservable) {
+          const std::string dof(dof_name(static_cast<Dof>(e.detail_index)));
+          std::cerr << ": the remaining signals cannot see " << dof;
+          h["dof"] = dof;
+        } else {
+          std::cerr << " (" << e.detail_index << ")";
+          h["detail"] = e.detail_index;
+        }
+        std::cerr << "\n";
+        break;
+      }
+      case rt::RtEvent::Kind::kState: {
+        const auto state = static_cast<rt::LoopState>(e.code);
+        std::cerr << "mposd: IPOC " << e.value << ": " << rt::to_string(state) << "\n";
+        h["event"] = "state";
+        h["state"] = rt::to_string(state);
+        break;
+      }
+      default:
+        std::cerr << "mposd: " << event_name(e.kind) << ": " << e.detail;
+        if (e.value != 0) {
+          std::cerr << " (" << e.value << ")";
+        }
+        std::cerr << "\n";
+        continue;
     }
-    std::cerr << "\n";
+    history_.push_back(h);
+    if (history_.size() > 64) {
+      history_.pop_front();
+    }
   }
 }
 
@@ -268,8 +359,11 @@ int Daemon::run(const std::atomic<bool>& stop) {
   std::cerr << "mposd: answering the robot on " << link_->local().to_string() << ", control at "
             << control_->path() << "\n";
   while (!stop.load() && !shutdown_requested_) {
-    control_->serve_one(100, [this](const std::string& r) { return handle(r); });
+    // A short wait: the loop also collects the training trace and answers a lost signal mask.
+    control_->serve_one(10, [this](const std::string& r) { return handle(r); });
     log_events();
+    poll_training();
+    poll_signal_mask();
   }
   // The robot gets zero corrections (relative) or the held offset (absolute) until it stops.
   pipeline_->request(rt::LoopRequest::kStop);

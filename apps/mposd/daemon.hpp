@@ -4,8 +4,12 @@
 // the RT side's events and shuts down cleanly.
 
 #include <atomic>
+#include <deque>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "control_socket.hpp"
 #include "daemon_config.hpp"
@@ -13,6 +17,7 @@
 #include "mpos/rsi/udp_rsi_link.hpp"
 #include "mpos/rt/pipeline.hpp"
 #include "mpos/udp/udp_signal_source.hpp"
+#include "training_session.hpp"
 
 namespace mpos::daemon {
 
@@ -29,7 +34,8 @@ class Daemon {
   // robot with zero corrections until it stops sending (at most shutdown_grace_ms) and returns.
   int run(const std::atomic<bool>& stop);
 
-  // A control request ("status", "stop", "track", "position", "shutdown", "ping") → reply.
+  // A control request ("status", "stop", "track", "position", "train", "train force",
+  // "training", "model", "shutdown", "ping") → reply.
   std::string handle(const std::string& request);
 
   std::string status_json();
@@ -39,6 +45,16 @@ class Daemon {
  private:
   void log_events();
   void load_model(const std::string& path);
+  // Makes `model` the active one, with its drop models solved from `trace` when there is one.
+  void activate(const Model& model, const std::string& path, std::optional<Trace> trace,
+                std::vector<ModelVariantSolution> without);
+  std::string start_training(bool force);
+  void poll_training();
+  void finish_training();
+  // Two or more signals invalid at once: solve J without them from the trace and swap it in.
+  void poll_signal_mask();
+  nlohmann::json model_json() const;
+  std::string variant_name(std::uint32_t variant) const;
 
   config::DaemonConfig cfg_;
   rt::RtReport process_report_;
@@ -51,6 +67,15 @@ class Daemon {
   std::unique_ptr<ControlSocket> control_;
   std::string model_path_;
   std::uint64_t model_version_ = 0;
+  std::unique_ptr<rt::ActiveModel> active_;  // what the RT side was last given (~200 KB)
+  std::optional<Model> model_;
+  std::optional<Trace> trace_;                 // the active model's trace, for re-solves
+  std::vector<ModelVariantSolution> without_;  // single-signal drops
+  std::optional<ModelVariantSolution> mask_solution_;
+  std::unique_ptr<TrainingSession> training_;
+  std::uint64_t trainings_done_ = 0;
+  nlohmann::json training_status_ = {{"state", "none"}};
+  std::deque<nlohmann::json> history_;  // recent model switches and faults, with their IPOC
   bool shutdown_requested_ = false;
 };
 

@@ -61,6 +61,8 @@ std::vector<std::string> read_string_list(const MapReader& r, const char* key) {
   return out;
 }
 
+std::vector<Dof> read_dof_list(const MapReader& r, const char* key);
+
 void read_robot(const MapReader& top, RobotConfig& robot) {
   if (!top.has("robot")) {
     return;
@@ -68,7 +70,7 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
   const MapReader r(top.child("robot"), top.file(), "robot",
                     {"listen_address", "listen_port", "robot_address", "cycle_ms", "sensor_type",
                      "correction_mode", "silence_cycles", "dofs", "input_tags", "status_tag",
-                     "done_tag", "fault_tag"});
+                     "done_tag", "fault_tag", "request_tag"});
   r.optional("listen_address", robot.listen_address);
   r.optional("listen_port", robot.listen_port, 1, 65535);
   r.optional("robot_address", robot.robot_address);
@@ -82,22 +84,32 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
                    : CorrectionMode::kAbsolute;
   r.optional("silence_cycles", robot.silence_cycles, 1, 1000);
   if (r.has("dofs")) {
-    robot.dofs.clear();
-    for (const std::string& name : read_string_list(r, "dofs")) {
-      const auto d = dof_from_name(name);
-      if (!d) {
-        r.fail_key("dofs", "unknown DOF '" + name + "' (X, Y, Z, A, B or C)");
-      }
-      robot.dofs.push_back(*d);
-    }
-    if (robot.dofs.empty()) {
-      r.fail_key("dofs", "at least one DOF");
-    }
+    robot.dofs = read_dof_list(r, "dofs");
   }
   robot.input_tags = read_string_list(r, "input_tags");
   r.optional("status_tag", robot.status_tag);
   r.optional("done_tag", robot.done_tag);
   r.optional("fault_tag", robot.fault_tag);
+  r.optional("request_tag", robot.request_tag);
+  if (!robot.request_tag.empty() && std::find(robot.input_tags.begin(), robot.input_tags.end(),
+                                              robot.request_tag) == robot.input_tags.end()) {
+    r.fail_key("request_tag", "'" + robot.request_tag + "' is not one of robot.input_tags");
+  }
+}
+
+std::vector<Dof> read_dof_list(const MapReader& r, const char* key) {
+  std::vector<Dof> dofs;
+  for (const std::string& name : read_string_list(r, key)) {
+    const auto d = dof_from_name(name);
+    if (!d) {
+      r.fail_key(key, "unknown DOF '" + name + "' (X, Y, Z, A, B or C)");
+    }
+    dofs.push_back(*d);
+  }
+  if (dofs.empty()) {
+    r.fail_key(key, "at least one DOF");
+  }
+  return dofs;
 }
 
 void read_signals(const MapReader& top, DaemonConfig& cfg) {
@@ -174,6 +186,54 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
   }
 }
 
+void read_positioning(const MapReader& top, PositioningConfig& p) {
+  if (!top.has("positioning")) {
+    return;
+  }
+  const MapReader r(top.child("positioning"), top.file(), "positioning",
+                    {"tolerance_mm", "tolerance_deg", "hold_ms", "timeout_s"});
+  r.optional("tolerance_mm", p.tolerance_mm, 1e-5, 10.0);
+  r.optional("tolerance_deg", p.tolerance_deg, 1e-6, 1.0);
+  r.optional("hold_ms", p.hold_ms, 0.0, 10000.0);
+  r.optional("timeout_s", p.timeout_s, 0.1, 3600.0);
+}
+
+void read_training(const MapReader& top, DaemonConfig& cfg) {
+  TrainingConfig& t = cfg.training;
+  if (top.has("training")) {
+    const MapReader r(top.child("training"), top.file(), "training",
+                      {"dofs", "range_mm", "range_deg", "speed_mm_s", "speed_deg_s",
+                       "settle_cycles", "nominal_cycles", "min_r2", "directory"});
+    if (r.has("dofs")) {
+      t.dofs = read_dof_list(r, "dofs");
+    }
+    r.optional("range_mm", t.range_mm, 1e-3, 100.0);
+    r.optional("range_deg", t.range_deg, 1e-4, 10.0);
+    r.optional("speed_mm_s", t.speed_mm_s, 1e-3, 100.0);
+    r.optional("speed_deg_s", t.speed_deg_s, 1e-4, 10.0);
+    r.optional("settle_cycles", t.settle_cycles, 0, 10000);
+    r.optional("nominal_cycles", t.nominal_cycles, 1, 10000);
+    r.optional("min_r2", t.min_r2, 0.0, 1.0);
+    r.optional("directory", t.directory);
+    for (Dof d : t.dofs) {
+      if (std::find(cfg.robot.dofs.begin(), cfg.robot.dofs.end(), d) == cfg.robot.dofs.end()) {
+        r.fail_key("dofs", std::string("training moves ") + std::string(dof_name(d)) +
+                               ", which robot.dofs does not drive");
+      }
+    }
+  }
+  // The training motion must pass the same safety limits as any other.
+  const double cycle_s = cfg.robot.cycle_ms / 1000.0;
+  if (t.speed_mm_s * cycle_s > cfg.limits.max_step_mm || t.speed_mm_s > cfg.limits.max_rate_mm_s ||
+      t.speed_deg_s * cycle_s > cfg.limits.max_step_deg ||
+      t.speed_deg_s > cfg.limits.max_rate_deg_s) {
+    top.fail_key("training", "the training speed exceeds limits.max_step_* or limits.max_rate_*");
+  }
+  if (t.range_mm > cfg.limits.max_offset_mm || t.range_deg > cfg.limits.max_offset_deg) {
+    top.fail_key("training", "the training range exceeds limits.max_offset_*");
+  }
+}
+
 }  // namespace
 
 DaemonConfig load_daemon_config(const std::string& file) {
@@ -182,7 +242,7 @@ DaemonConfig load_daemon_config(const std::string& file) {
   const YAML::Node root = load_yaml(file);
   const MapReader top(root, file, "",
                       {"rt", "robot", "acquisition_hz", "signals", "udp_stream", "replay", "model",
-                       "controller", "limits", "control"});
+                       "controller", "limits", "positioning", "training", "control"});
   read_rt(top, cfg.rt);
   read_robot(top, cfg.robot);
   top.optional("acquisition_hz", cfg.acquisition_hz, 1.0, 10000.0);
@@ -199,9 +259,16 @@ DaemonConfig load_daemon_config(const std::string& file) {
   }
   top.optional("model", cfg.model);
   if (top.has("controller")) {
-    const MapReader r(top.child("controller"), file, "controller",
-                      {"kp", "max_speed_mm_s", "max_speed_deg_s"});
+    const MapReader r(
+        top.child("controller"), file, "controller",
+        {"kind", "kp", "gain", "delay_cycles", "lag_ms", "max_speed_mm_s", "max_speed_deg_s"});
+    cfg.controller.kind = r.choice("kind", {"predictive", "proportional"}, 0) == 0
+                              ? ControllerKind::kPredictive
+                              : ControllerKind::kProportional;
     r.optional("kp", cfg.controller.kp, 1e-6, 1.0);
+    r.optional("gain", cfg.controller.gain, 1e-3, 1.0);
+    r.optional("delay_cycles", cfg.controller.delay_cycles, 0, 63);
+    r.optional("lag_ms", cfg.controller.lag_ms, 0.0, 1000.0);
     r.optional("max_speed_mm_s", cfg.controller.max_speed_mm_s, 1e-3, 1000.0);
     r.optional("max_speed_deg_s", cfg.controller.max_speed_deg_s, 1e-4, 100.0);
   }
@@ -216,6 +283,8 @@ DaemonConfig load_daemon_config(const std::string& file) {
     r.optional("max_rate_mm_s", cfg.limits.max_rate_mm_s, 1e-3, 1000.0);
     r.optional("max_rate_deg_s", cfg.limits.max_rate_deg_s, 1e-4, 100.0);
   }
+  read_positioning(top, cfg.positioning);
+  read_training(top, cfg);
   // The controller's own speed must stay below the step limit, or normal motion would fault.
   const double cycle_s = cfg.robot.cycle_ms / 1000.0;
   if (cfg.controller.max_speed_mm_s * cycle_s > cfg.limits.max_step_mm) {

@@ -41,6 +41,7 @@ struct RobotConfig {
   std::string status_tag;               // output tags written in <Sen>; empty: not sent
   std::string done_tag;
   std::string fault_tag;
+  std::string request_tag;  // input tag: the robot program's request flag; empty: none
 };
 
 enum class SourceKind { kRsiTag, kUdpStream, kReplay };
@@ -67,8 +68,14 @@ struct ReplayConfig {
   bool loop = true;
 };
 
+enum class ControllerKind { kPredictive, kProportional };
+
 struct ControllerConfig {
+  ControllerKind kind = ControllerKind::kPredictive;
   double kp = 0.2;               // the paper's proportional gain
+  double gain = 0.6;             // the predictive controller's gain
+  int delay_cycles = 3;          // robot dead time until a training has measured it
+  double lag_ms = 16.0;          // robot lag until a training has measured it
   double max_speed_mm_s = 10.0;  // the controller never commands faster than this
   double max_speed_deg_s = 1.0;
 };
@@ -81,6 +88,27 @@ struct LimitsConfig {
   double max_offset_deg = 2.0;
   double max_rate_mm_s = 25.0;  // correction within any one second
   double max_rate_deg_s = 2.5;
+};
+
+// The stop criterion of positioning (paper 4.3) and its time limit.
+struct PositioningConfig {
+  double tolerance_mm = 0.01;
+  double tolerance_deg = 0.001;
+  double hold_ms = 120.0;
+  double timeout_s = 20.0;
+};
+
+// The training motion (paper 4.2) and where its results go.
+struct TrainingConfig {
+  std::vector<Dof> dofs{Dof::X, Dof::Y, Dof::Z};
+  double range_mm = 5.0;
+  double range_deg = 0.5;
+  double speed_mm_s = 5.0;
+  double speed_deg_s = 0.5;
+  int settle_cycles = 25;
+  int nominal_cycles = 50;
+  double min_r2 = 0.99;  // a model below this is not activated unless forced
+  std::string directory = "/var/lib/mpos";
 };
 
 struct ControlConfig {
@@ -99,6 +127,8 @@ struct DaemonConfig {
   std::string model;  // model file (JSON) to activate at start; empty: none
   ControllerConfig controller;
   LimitsConfig limits;
+  PositioningConfig positioning;
+  TrainingConfig training;
   ControlConfig control;
 };
 

@@ -3,6 +3,7 @@
 add_library(mpos_rt_stages
   src/acquisition_stage.cpp
   src/compute_stage.cpp
+  src/controller.cpp
   src/correction.cpp
   src/loop_hooks.cpp
   src/pipeline.cpp
@@ -14,6 +15,7 @@ if(MPOS_BUILD_TESTS)
   mpos_add_gtest(rt_stage_tests
     tests/test_acquisition_stage.cpp
     tests/test_compute_stage.cpp
+    tests/test_controller.cpp
     tests/test_rsi_answer.cpp
     LIBS mpos_rt_stages)
 endif()

@@ -62,7 +62,7 @@ signals:
   - {name: s4, source: replay, timeout_ms: 60000}
 replay: {trace: $tmp/still.trace.csv, loop: false}
 model: $tmp/model.json
-controller: {kp: 0.2}
+controller: {kind: proportional, kp: 0.2}
 limits: {max_offset_mm: 50}
 control: {socket: $tmp/mposd.sock}
 YAML

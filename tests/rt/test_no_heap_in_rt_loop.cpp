@@ -143,11 +143,20 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
     model.dof[j] = solution.dofs[j];
   }
   model.jacobian.topLeftCorner(4, 3) = solution.jacobian;
-  model.params.kp = 1e-4;  // open loop on a replay: keep the offset far from its limit
+  // The default (predictive) controller, open loop on a replay: a tiny gain keeps the offset
+  // far from its limit.
+  model.params.gain = 1e-4;
   model.params.cycle_s = 0.004;
   model.params.max_offset_mm = 500.0;
   pipeline.publish_model(model);
-  ASSERT_TRUE(pipeline.request(rt::LoopRequest::kTrack));
+  // First a training motion (its trace rows go through their ring), then tracking.
+  rt::ControlRequest train;
+  train.kind = rt::LoopRequest::kTrain;
+  train.plan.sweeps = 1;
+  train.plan.sweep[0] = {Dof::X, 0.2, 2.0};
+  train.plan.settle_cycles = 10;
+  train.plan.nominal_cycles = 20;
+  ASSERT_TRUE(pipeline.request(train));
 
   rt::set_loop_hooks(&start_counting, &stop_counting);
   pipeline.start();
@@ -158,7 +167,20 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   char rx[4096];
   std::uint64_t answered = 0;
   constexpr std::uint64_t kCycles = 10'500;
+  std::uint64_t training_rows = 0;
+  bool tracking = false;
+  rt::TrainingSample row;
   for (std::uint64_t ipoc = 1; ipoc <= kCycles; ++ipoc) {
+    // Tracking starts once the training motion is over (the compute thread steps once per
+    // wake-up, and several packets may share one when they come this fast).
+    if (!tracking && pipeline.last_command().trainings_done == 1) {
+      EXPECT_EQ(pipeline.last_command().state, rt::LoopState::kIdle);
+      ASSERT_TRUE(pipeline.request(rt::LoopRequest::kTrack));
+      tracking = true;
+    }
+    while (pipeline.pop_training_sample(row)) {
+      ++training_rows;
+    }
     char tx[256];
     const int n = std::snprintf(tx, sizeof tx,
                                 "<Rob Type=\"KUKA\"><RIst X=\"1000\" Y=\"0\" Z=\"800\" A=\"0\" "
@@ -173,6 +195,9 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
     }
   }
   const rt::CorrectionCommand while_tracking = pipeline.last_command();
+  while (pipeline.pop_training_sample(row)) {
+    ++training_rows;
+  }
   // A malformed packet goes through the same loop, and the robot going silent too.
   robot.send_to("<Rob><IPOC>", 11, mposd);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -180,6 +205,8 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   rt::set_loop_hooks(nullptr, nullptr);
 
   EXPECT_EQ(g_rt_threads_counting.load(), 3);
+  EXPECT_EQ(while_tracking.trainings_done, 1U);
+  EXPECT_EQ(training_rows, 20U + 500U + 25U);  // nominal, 2 s moving at 4 ms, at rest
   EXPECT_GE(answered, 10'000U);
   EXPECT_GE(pipeline.link_counters().answers.load(), 10'000U);
   EXPECT_EQ(pipeline.link_counters().malformed.load(), 1U);

@@ -134,6 +134,12 @@ std::string format_model(const Solution& s, const ModelProvenance& p) {
   doc["source_trace_fnv1a64"] = p.trace_digest;
   doc["created"] = p.created;
   doc["options"] = {{"min_r2", p.options.min_r2}, {"rank_tolerance", p.options.rank_tolerance}};
+  if (p.response) {
+    doc["response"] = {{"delay_cycles", p.response->delay_cycles},
+                       {"lag_s", p.response->lag_s},
+                       {"cycle_s", p.response->cycle_s},
+                       {"rms_error", p.response->rms_error}};
+  }
   json poor = json::array();
   for (const DofFigures& d : s.dof_figures) {
     if (d.poorly_observable) {
@@ -236,6 +242,36 @@ Model parse_model(std::string_view text, const std::string& source) {
   }
   model.source_trace = src.get<std::string>();
   r.get("created");
+  if (doc.contains("source_trace_fnv1a64") && doc["source_trace_fnv1a64"].is_string()) {
+    model.trace_digest = doc["source_trace_fnv1a64"].get<std::string>();
+  }
+  if (doc.contains("options") && doc["options"].is_object()) {
+    const json& o = doc["options"];
+    if (o.contains("min_r2")) {
+      model.min_r2 = r.number(o["min_r2"], "options.min_r2");
+    }
+    if (o.contains("rank_tolerance")) {
+      model.rank_tolerance = r.number(o["rank_tolerance"], "options.rank_tolerance");
+    }
+  }
+  if (doc.contains("response")) {
+    const json& resp = doc["response"];
+    if (!resp.is_object() || !resp.contains("delay_cycles") || !resp.contains("lag_s") ||
+        !resp["delay_cycles"].is_number_integer() || resp["delay_cycles"].get<int>() < 0 ||
+        resp["delay_cycles"].get<int>() > 63) {
+      r.fail("response", "expected {\"delay_cycles\": 0..63, \"lag_s\": seconds, ...}");
+    }
+    RobotResponse rr;
+    rr.delay_cycles = resp["delay_cycles"].get<int>();
+    rr.lag_s = r.number(resp["lag_s"], "response.lag_s");
+    if (!(rr.lag_s >= 0.0) || rr.lag_s > 10.0) {
+      r.fail("response", "lag_s must be between 0 and 10 s");
+    }
+    rr.cycle_s = resp.contains("cycle_s") ? r.number(resp["cycle_s"], "response.cycle_s") : 0.0;
+    rr.rms_error =
+        resp.contains("rms_error") ? r.number(resp["rms_error"], "response.rms_error") : 0.0;
+    model.response = rr;
+  }
   return model;
 }
 

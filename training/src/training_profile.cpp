@@ -5,23 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "mpos/hal/training_plan.hpp"
+
 namespace mpos {
-
-namespace {
-
-// The unit triangle wave 0 → −1 → +1 → 0 over phase u ∈ [0, 1]; a quarter of the path each to
-// −1 and back to 0, half from −1 to +1, so the speed is constant.
-double sweep_shape(double u) {
-  if (u < 0.25) {
-    return -4.0 * u;
-  }
-  if (u < 0.75) {
-    return -1.0 + 4.0 * (u - 0.25);
-  }
-  return 1.0 - 4.0 * (u - 0.75);
-}
-
-}  // namespace
 
 TrainingProfile::TrainingProfile(std::vector<DofSweep> sweeps) : sweeps_(std::move(sweeps)) {
   if (sweeps_.empty()) {

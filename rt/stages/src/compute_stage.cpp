@@ -1,49 +1,53 @@
 #include "mpos/rt/compute_stage.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace mpos::rt {
 
 namespace {
 
-constexpr Eigen::Index kTranslation = 0;  // X, Y, Z at 0..2; A, B, C at 3..5
-constexpr Eigen::Index kRotation = 3;
+constexpr Eigen::Index kRotation = 3;  // X, Y, Z at 0..2; A, B, C at 3..5
 
 // A frame older than this means the acquisition thread has stalled.
 constexpr std::int64_t kMaxFrameAgeNs = 100'000'000;
 
-bool active(LoopState s) { return s == LoopState::kPositioning || s == LoopState::kTracking; }
+bool moving(LoopState s) {
+  return s == LoopState::kPositioning || s == LoopState::kTracking || s == LoopState::kTraining;
+}
+
+double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
 }  // namespace
 
-PoseVector controller_increment(const PoseVector& delta_r, const LoopParams& p) noexcept {
-  PoseVector inc = -p.kp * delta_r;
-  const double trans = inc.segment<3>(kTranslation).cwiseAbs().maxCoeff();
-  const double trans_cap = p.max_speed_mm_s * p.cycle_s;
-  if (trans > trans_cap) {
-    inc.segment<3>(kTranslation) *= trans_cap / trans;
-  }
-  const double rot = inc.segment<3>(kRotation).cwiseAbs().maxCoeff();
-  const double rot_cap = p.max_speed_deg_s * p.cycle_s;
-  if (rot > rot_cap) {
-    inc.segment<3>(kRotation) *= rot_cap / rot;
-  }
-  return inc;
+void ComputeStage::request(const ControlRequest& r) noexcept {
+  pending_ = true;
+  pending_request_ = r;
 }
 
 void ComputeStage::request(LoopRequest r) noexcept {
-  pending_ = true;
-  pending_request_ = r;
+  ControlRequest c;
+  c.kind = r;
+  request(c);
+}
+
+void ComputeStage::robot_input(const RobotInput& in) noexcept {
+  cmd_.ipoc = in.ipoc;
+  has_robot_pose_ = in.has_pose;
+  if (in.has_pose) {
+    robot_pose_ = in.pose;
+  }
 }
 
 void ComputeStage::link_reset(std::uint64_t link_session, bool robot_lost) noexcept {
   const bool restart = cmd_.session != 0 && link_session != cmd_.session;
   cmd_.session = link_session;
   cmd_.offset.setZero();
+  controller_.reset();
   // Motion cannot go on across a lost robot or a restarted RSI session; a first connection
   // keeps what was requested before it.
-  if (active(cmd_.state) && (robot_lost || restart)) {
+  if (moving(cmd_.state) && (robot_lost || restart)) {
     fault(FaultCode::kRobotLost, 0);
   }
 }
@@ -52,6 +56,88 @@ void ComputeStage::fault(FaultCode code, std::size_t detail) noexcept {
   cmd_.state = LoopState::kFault;
   cmd_.fault = code;
   cmd_.fault_detail = static_cast<std::uint8_t>(detail);
+}
+
+void ComputeStage::start(LoopRequest kind, const TrainingPlan& plan, std::int64_t now_ns) noexcept {
+  if (kind == LoopRequest::kStop) {
+    cmd_.state = LoopState::kIdle;
+    return;
+  }
+  // A new motion clears an old fault; the offset continues from where the robot is.
+  cmd_.state = kind == LoopRequest::kPosition ? LoopState::kPositioning
+               : kind == LoopRequest::kTrack  ? LoopState::kTracking
+                                              : LoopState::kTraining;
+  cmd_.fault = FaultCode::kNone;
+  cmd_.fault_detail = 0;
+  started_ns_ = now_ns;
+  held_count_ = 0;
+  held_sum_.setZero();
+  mask_wait_since_ns_ = -1;
+  controller_.reset();
+  if (kind == LoopRequest::kTrain) {
+    plan_ = plan;
+    training_base_ = cmd_.offset;
+    cmd_.training_cycles = 0;
+  }
+}
+
+const ModelJacobian* ComputeStage::select_jacobian(const ActiveModel& model, bool& blind,
+                                                   Dof& blind_dof) noexcept {
+  blind = false;
+  const std::uint64_t invalid = cmd_.invalid_mask;
+  const ModelVariant* variant = nullptr;
+  if (invalid == 0) {
+    cmd_.model_variant = kFullModelVariant;
+    return &model.jacobian;
+  }
+  if (std::popcount(invalid) == 1) {
+    const auto i = static_cast<std::size_t>(std::countr_zero(invalid));
+    cmd_.model_variant = static_cast<std::uint8_t>(1 + i);
+    variant = &model.without[i];
+  } else if (invalid == model.mask) {
+    cmd_.model_variant = kMaskModelVariant;
+    variant = &model.mask_variant;
+  } else {
+    cmd_.model_variant = kNoModelVariant;
+    return nullptr;
+  }
+  if (!variant->observable) {
+    blind = true;
+    blind_dof = variant->blind_dof;
+    return nullptr;
+  }
+  return &variant->jacobian;
+}
+
+bool ComputeStage::converged(const ActiveModel& model) noexcept {
+  // The mean of Δr over the hold time, not every single sample, must be within tolerance: a
+  // sensor's noise alone puts single samples outside 0.01 mm now and then, and the robot's
+  // position is what is judged, not one reading.
+  const LoopParams& p = model.params;
+  // Samples spanning the hold time: 120 ms at 12 ms are 11 samples, 0 to 120 ms.
+  const auto window = static_cast<std::size_t>(
+      std::clamp(std::round(p.hold_s / p.cycle_s) + 1.0, 1.0, static_cast<double>(kRateWindow)));
+  if (held_count_ == window) {
+    const std::size_t oldest = (held_head_ + kRateWindow - window) % kRateWindow;
+    held_sum_ -= held_[oldest];
+    --held_count_;
+  }
+  held_[held_head_] = cmd_.delta_r;
+  held_sum_ += cmd_.delta_r;
+  held_head_ = (held_head_ + 1) % kRateWindow;
+  ++held_count_;
+  if (held_count_ < window) {
+    return false;
+  }
+  const PoseVector mean = held_sum_ / static_cast<double>(held_count_);
+  for (std::uint32_t j = 0; j < model.dofs; ++j) {
+    const Dof d = model.dof[j];
+    const double tol = is_rotational(d) ? p.tolerance_deg : p.tolerance_mm;
+    if (std::abs(mean[static_cast<Eigen::Index>(d)]) >= tol) {
+      return false;
+    }
+  }
+  return true;
 }
 
 bool ComputeStage::within_rate(const PoseVector& inc, const LoopParams& p, std::int64_t now,
@@ -75,61 +161,119 @@ bool ComputeStage::within_rate(const PoseVector& inc, const LoopParams& p, std::
   return true;
 }
 
-bool ComputeStage::within_tolerance(const ActiveModel& model) const noexcept {
-  for (std::uint32_t j = 0; j < model.dofs; ++j) {
-    const Dof d = model.dof[j];
-    const double tol = is_rotational(d) ? model.params.tolerance_deg : model.params.tolerance_mm;
-    if (std::abs(cmd_.delta_r[static_cast<Eigen::Index>(d)]) >= tol) {
+bool ComputeStage::apply(const PoseVector& inc, const LoopParams& p, std::int64_t now_ns) noexcept {
+  // Safety limits, independent of the controller: never send a value that breaks one.
+  for (Eigen::Index d = 0; d < 6; ++d) {
+    const bool rot = d >= kRotation;
+    if (!std::isfinite(inc[d])) {
+      fault(FaultCode::kNotFinite, static_cast<std::size_t>(d));
+      return false;
+    }
+    if (std::abs(inc[d]) > (rot ? p.max_step_deg : p.max_step_mm)) {
+      fault(FaultCode::kStepLimit, static_cast<std::size_t>(d));
+      return false;
+    }
+    if (std::abs(cmd_.offset[d] + inc[d]) > (rot ? p.max_offset_deg : p.max_offset_mm)) {
+      fault(FaultCode::kOffsetLimit, static_cast<std::size_t>(d));
       return false;
     }
   }
+  std::size_t rate_dof = 0;
+  if (!within_rate(inc, p, now_ns, rate_dof)) {
+    fault(FaultCode::kRateLimit, rate_dof);
+    return false;
+  }
+  recent_[recent_head_] = inc.cwiseAbs();
+  recent_at_[recent_head_] = now_ns;
+  recent_sum_ += recent_[recent_head_];
+  recent_head_ = (recent_head_ + 1) % kRateWindow;
+  ++recent_count_;
+  cmd_.offset += inc;
   return true;
+}
+
+void ComputeStage::training_step(const ActiveModel& model, const SignalFrame& frame,
+                                 std::int64_t now_ns) noexcept {
+  if (!has_robot_pose_) {
+    fault(FaultCode::kNoRobotPose, 0);
+    return;
+  }
+  const LoopParams& p = model.params;
+  const std::uint32_t cycle = cmd_.training_cycles++;
+  const std::uint32_t recorded_from = plan_.settle_cycles;
+  const std::uint32_t motion_from = recorded_from + plan_.nominal_cycles;
+  const auto motion_cycles =
+      static_cast<std::uint32_t>(std::ceil(plan_.motion_duration() / p.cycle_s));
+  const std::uint32_t end = motion_from + motion_cycles + plan_.tail_cycles;
+  if (cycle >= end) {
+    cmd_.state = LoopState::kIdle;
+    ++cmd_.trainings_done;
+    return;
+  }
+  if (cycle >= recorded_from) {
+    sample_.ipoc = cmd_.ipoc;
+    sample_.t_ns = now_ns;
+    sample_.nominal = cycle < motion_from;
+    sample_.pose = robot_pose_;
+    sample_.commanded = cmd_.offset - training_base_;
+    sample_.count = frame.count;
+    sample_.values = frame.values;
+    sample_.state = frame.state;
+    sample_ready_ = true;
+  }
+  PoseVector target = training_base_;
+  if (cycle >= motion_from) {
+    // The robot's clock (one cycle per packet), not ours, times the motion: its speed is then
+    // exact whatever our wake-up jitter.
+    target += plan_.offset_at(static_cast<double>(cycle - motion_from) * p.cycle_s);
+  }
+  apply(target - cmd_.offset, p, now_ns);
 }
 
 const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const SignalFrame& frame,
                                             std::int64_t now_ns) noexcept {
   ++cmd_.sequence;
+  sample_ready_ = false;
   if (pending_) {
     pending_ = false;
-    if (pending_request_ == LoopRequest::kStop) {
-      cmd_.state = LoopState::kIdle;
-    } else {
-      // A new motion clears an old fault; the offset continues from where the robot is.
-      cmd_.state = pending_request_ == LoopRequest::kPosition ? LoopState::kPositioning
-                                                              : LoopState::kTracking;
-      cmd_.fault = FaultCode::kNone;
-      cmd_.fault_detail = 0;
-      started_ns_ = now_ns;
-      in_tolerance_since_ns_ = -1;
-    }
+    start(pending_request_.kind, pending_request_.plan, now_ns);
   }
 
-  // Δs over the model's signals; unused rows of J are zero, so the fixed 64 x 6 product is exact.
+  // Δs over the model's signals; rows of invalid signals and unused rows of J are zero, so the
+  // fixed 64 x 6 product is exact.
   SignalVector ds = SignalVector::Zero();
-  bool signals_valid = model.version != 0;
-  std::size_t invalid_signal = 0;
-  for (std::uint32_t i = 0; i < model.signals && signals_valid; ++i) {
+  cmd_.invalid_mask = 0;
+  for (std::uint32_t i = 0; i < model.signals; ++i) {
     const std::size_t f = model.frame_index[i];
     if (f >= frame.count || !frame.valid(f)) {
-      signals_valid = false;
-      invalid_signal = f;
-      break;
+      cmd_.invalid_mask |= std::uint64_t{1} << i;
+      continue;
     }
     ds[i] = frame.values[static_cast<Eigen::Index>(f)] - model.s0[i];
   }
+  const std::uint8_t previous_variant = cmd_.model_variant;
+  bool blind = false;
+  Dof blind_dof = Dof::X;
+  const ModelJacobian* jacobian =
+      model.version != 0 ? select_jacobian(model, blind, blind_dof) : nullptr;
+  if (cmd_.model_variant != previous_variant) {
+    held_count_ = 0;  // the stop criterion starts over on the new J
+    held_sum_.setZero();
+  }
   cmd_.delta_r.setZero();
-  if (signals_valid) {
-    const Eigen::Matrix<double, static_cast<int>(kMaxDofs), 1> dr = model.jacobian.transpose() * ds;
+  if (jacobian != nullptr) {
+    const Eigen::Matrix<double, static_cast<int>(kMaxDofs), 1> dr = jacobian->transpose() * ds;
     for (std::uint32_t j = 0; j < model.dofs; ++j) {
       cmd_.delta_r[static_cast<Eigen::Index>(model.dof[j])] = dr[j];
     }
   }
 
-  if (!active(cmd_.state)) {
+  if (cmd_.state == LoopState::kTraining) {
+    training_step(model, frame, now_ns);
     return cmd_;
   }
-  if (frame.sequence == 0) {
-    return cmd_;  // acquisition has not delivered its first frame yet: wait, do not move
+  if (!moving(cmd_.state) || frame.sequence == 0) {
+    return cmd_;  // idle, done, fault; or acquisition has not delivered its first frame yet
   }
   const LoopParams& p = model.params;
   if (now_ns - frame.timestamp_ns > kMaxFrameAgeNs) {
@@ -140,61 +284,38 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
     fault(FaultCode::kNoModel, 0);
     return cmd_;
   }
-  if (!signals_valid) {
-    fault(FaultCode::kSignalInvalid, invalid_signal);
+  if (blind) {
+    fault(FaultCode::kUnobservable, static_cast<std::size_t>(blind_dof));
     return cmd_;
   }
+  if (jacobian == nullptr) {
+    // Several signals lost at once: hold still while the non-RT side solves for them.
+    if (mask_wait_since_ns_ < 0) {
+      mask_wait_since_ns_ = now_ns;
+    }
+    if (seconds(now_ns - mask_wait_since_ns_) > p.mask_wait_s) {
+      fault(FaultCode::kSignalInvalid,
+            static_cast<std::size_t>(
+                model.frame_index[static_cast<std::size_t>(std::countr_zero(cmd_.invalid_mask))]));
+    }
+    return cmd_;
+  }
+  mask_wait_since_ns_ = -1;
   if (!cmd_.delta_r.allFinite()) {
     fault(FaultCode::kNotFinite, 0);
     return cmd_;
   }
-
   if (cmd_.state == LoopState::kPositioning) {
-    if (within_tolerance(model)) {
-      if (in_tolerance_since_ns_ < 0) {
-        in_tolerance_since_ns_ = now_ns;
-      }
-      if (static_cast<double>(now_ns - in_tolerance_since_ns_) * 1e-9 >= p.hold_s) {
-        cmd_.state = LoopState::kDone;
-        return cmd_;
-      }
-    } else {
-      in_tolerance_since_ns_ = -1;
+    if (converged(model)) {
+      cmd_.state = LoopState::kDone;
+      return cmd_;
     }
-    if (static_cast<double>(now_ns - started_ns_) * 1e-9 > p.timeout_s) {
+    if (seconds(now_ns - started_ns_) > p.timeout_s) {
       fault(FaultCode::kTimeout, 0);
       return cmd_;
     }
   }
-
-  const PoseVector inc = controller_increment(cmd_.delta_r, p);
-  // Safety limits, independent of the controller: never send a value that breaks one.
-  for (Eigen::Index d = 0; d < 6; ++d) {
-    const bool rot = d >= kRotation;
-    if (!std::isfinite(inc[d])) {
-      fault(FaultCode::kNotFinite, static_cast<std::size_t>(d));
-      return cmd_;
-    }
-    if (std::abs(inc[d]) > (rot ? p.max_step_deg : p.max_step_mm)) {
-      fault(FaultCode::kStepLimit, static_cast<std::size_t>(d));
-      return cmd_;
-    }
-    if (std::abs(cmd_.offset[d] + inc[d]) > (rot ? p.max_offset_deg : p.max_offset_mm)) {
-      fault(FaultCode::kOffsetLimit, static_cast<std::size_t>(d));
-      return cmd_;
-    }
-  }
-  std::size_t rate_dof = 0;
-  if (!within_rate(inc, p, now_ns, rate_dof)) {
-    fault(FaultCode::kRateLimit, rate_dof);
-    return cmd_;
-  }
-  recent_[recent_head_] = inc.cwiseAbs();
-  recent_at_[recent_head_] = now_ns;
-  recent_sum_ += recent_[recent_head_];
-  recent_head_ = (recent_head_ + 1) % kRateWindow;
-  ++recent_count_;
-  cmd_.offset += inc;
+  apply(controller_.increment(cmd_.delta_r, cmd_.offset, p), p, now_ns);
   return cmd_;
 }
 

@@ -14,6 +14,8 @@ const char* to_string(LoopState s) {
       return "done";
     case LoopState::kFault:
       return "fault";
+    case LoopState::kTraining:
+      return "training";
   }
   return "unknown";
 }
@@ -38,6 +40,10 @@ const char* to_string(FaultCode f) {
       return "timeout";
     case FaultCode::kRobotLost:
       return "robot_lost";
+    case FaultCode::kUnobservable:
+      return "unobservable";
+    case FaultCode::kNoRobotPose:
+      return "no_robot_pose";
   }
   return "unknown";
 }

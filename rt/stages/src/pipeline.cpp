@@ -55,7 +55,9 @@ Pipeline::Pipeline(const PipelineConfig& config, RobotLink& link, AcquisitionSta
       robot_samples_(config.ring_capacity),
       to_acquisition_(config.ring_capacity),
       requests_(64),
+      training_(config.training_ring_capacity),
       events_(1024),
+      compute_events_(1024),
       model_(ActiveModel{}),
       command_view_(CorrectionCommand{}),
       frame_view_(SignalFrame{}) {}
@@ -102,7 +104,8 @@ SignalFrame Pipeline::last_frame() noexcept { return frame_view_.latest(); }
 
 std::uint64_t Pipeline::ring_drops() const noexcept {
   return frames_.dropped() + commands_.dropped() + robot_samples_.dropped() +
-         to_acquisition_.dropped() + requests_.dropped() + events_.dropped();
+         to_acquisition_.dropped() + requests_.dropped() + events_.dropped() + training_.dropped() +
+         compute_events_.dropped();
 }
 
 void Pipeline::event(RtEvent::Kind kind, std::uint64_t value, const char* detail) noexcept {
@@ -194,8 +197,12 @@ void Pipeline::rsi_loop() noexcept {
 void Pipeline::compute_loop() noexcept {
   SignalFrame frame;
   RobotSample sample;
-  LoopRequest request = LoopRequest::kStop;
+  ControlRequest request;
   std::uint64_t seen = 0;
+  LoopState last_state = LoopState::kIdle;
+  std::uint8_t last_variant = kFullModelVariant;
+  bool request_flag = false;  // the robot program's request tag, as last seen
+  const auto flag_tag = static_cast<std::size_t>(config_.request_tag);
   notify_loop_entry("compute");
   while (true) {
     compute_wake_.wait(seen, std::memory_order_acquire);
@@ -207,8 +214,20 @@ void Pipeline::compute_loop() noexcept {
     while (robot_samples_.try_pop(sample)) {
       if (sample.new_session || sample.robot_lost) {
         compute_.link_reset(sample.link_session, sample.robot_lost);
+        request_flag = false;  // a new session's first raised flag is a new request
       }
+      if (sample.robot_lost) {
+        continue;
+      }
+      compute_.robot_input(sample.input);
       packet_ns = sample.input.received_ns;
+      if (config_.request_tag >= 0 && ((sample.input.tag_mask >> flag_tag) & 1U) != 0) {
+        const bool high = sample.input.tags[flag_tag] >= 0.5;
+        if (high != request_flag) {
+          compute_.request(high ? LoopRequest::kPosition : LoopRequest::kStop);
+        }
+        request_flag = high;
+      }
     }
     while (requests_.try_pop(request)) {
       compute_.request(request);
@@ -217,6 +236,10 @@ void Pipeline::compute_loop() noexcept {
     const ActiveModel& model = model_.latest();
     const CorrectionCommand& cmd = compute_.step(model, frame, monotonic_ns());
     commands_.try_push(cmd);
+    report_changes(cmd, last_state, last_variant);
+    if (const TrainingSample* row = compute_.training_sample()) {
+      training_.try_push(*row);
+    }
     commands_made_.fetch_add(1, std::memory_order_release);
     command_view_.publish(cmd);
     if (packet_ns != 0) {
@@ -224,6 +247,31 @@ void Pipeline::compute_loop() noexcept {
     }
   }
   notify_loop_exit("compute");
+}
+
+void Pipeline::report_changes(const CorrectionCommand& cmd, LoopState& last_state,
+                              std::uint8_t& last_variant) noexcept {
+  RtEvent e;
+  e.at_ns = monotonic_ns();
+  e.value = cmd.ipoc;
+  if (cmd.model_variant != last_variant) {
+    e.kind = RtEvent::Kind::kModelSwitch;
+    e.code = cmd.model_variant;
+    e.mask = cmd.invalid_mask;
+    e.detail = "model switched";
+    compute_events_.try_push(e);
+    last_variant = cmd.model_variant;
+  }
+  if (cmd.state != last_state) {
+    e.kind = cmd.state == LoopState::kFault ? RtEvent::Kind::kFault : RtEvent::Kind::kState;
+    e.code = cmd.state == LoopState::kFault ? static_cast<std::uint32_t>(cmd.fault)
+                                            : static_cast<std::uint32_t>(cmd.state);
+    e.detail_index = cmd.fault_detail;
+    e.mask = cmd.invalid_mask;
+    e.detail = cmd.state == LoopState::kFault ? "fault" : "state";
+    compute_events_.try_push(e);
+    last_state = cmd.state;
+  }
 }
 
 void Pipeline::acquisition_loop() noexcept {

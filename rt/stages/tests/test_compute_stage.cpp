@@ -19,6 +19,7 @@ ActiveModel xyz_model() {
     m.jacobian(i, i) = 1.0;
   }
   m.s0.head<3>() << 10.0, 20.0, 30.0;
+  m.params.controller = ControllerKind::kProportional;  // the paper's law: easy to predict
   return m;
 }
 
@@ -108,16 +109,94 @@ TEST(ComputeStage, AZeroCrossingDoesNotStopIt) {
   EXPECT_EQ(step_at(c, m, frame(10.0, 20.0, 30.0), 130 * kMs).state, LoopState::kPositioning);
 }
 
-TEST(ComputeStage, InvalidSignalFaultsAndNamesIt) {
+TEST(ComputeStage, ALostSignalWithoutADropModelStopsAndNamesTheBlindDof) {
   ComputeStage c;
   c.request(LoopRequest::kTrack);
+  ActiveModel m = xyz_model();
+  m.without[1].blind_dof = Dof::Y;  // as solved: without signal 1 nothing sees Y
   SignalFrame f = frame(10.0, 20.0, 30.0);
   f.state[1] = SignalState::kTimeout;
-  const auto& cmd = step_at(c, xyz_model(), f, 0);
+  const auto& cmd = step_at(c, m, f, 0);
   EXPECT_EQ(cmd.state, LoopState::kFault);
-  EXPECT_EQ(cmd.fault, FaultCode::kSignalInvalid);
-  EXPECT_EQ(cmd.fault_detail, 1);
+  EXPECT_EQ(cmd.fault, FaultCode::kUnobservable);
+  EXPECT_EQ(cmd.fault_detail, static_cast<std::uint8_t>(Dof::Y));
+  EXPECT_EQ(cmd.invalid_mask, 0b010U);
   EXPECT_EQ(cmd.offset, PoseVector::Zero());
+}
+
+// Four signals for X: 0 and 3 both see it; losing 3 switches to the J solved without it.
+ActiveModel redundant_model() {
+  ActiveModel m = xyz_model();
+  m.signals = 4;
+  m.frame_index[3] = 3;
+  m.s0[3] = 40.0;
+  m.jacobian(0, 0) = 0.5;
+  m.jacobian(3, 0) = 0.5;
+  ModelVariant& without3 = m.without[3];
+  without3.observable = true;
+  without3.jacobian = m.jacobian;
+  without3.jacobian(0, 0) = 1.0;
+  without3.jacobian(3, 0) = 0.0;
+  return m;
+}
+
+SignalFrame frame4(double s0, double s3) {
+  SignalFrame f = frame(s0, 20.0, 30.0);
+  f.count = 4;
+  f.values[3] = s3;
+  return f;
+}
+
+TEST(ComputeStage, ALostSignalSwitchesToItsDropModelInTheSameCycle) {
+  ComputeStage c;
+  ActiveModel m = redundant_model();
+  c.request(LoopRequest::kTrack);
+  const auto& a = step_at(c, m, frame4(10.2, 40.4), 0);
+  EXPECT_EQ(a.model_variant, kFullModelVariant);
+  EXPECT_NEAR(a.delta_r[0], 0.5 * 0.2 + 0.5 * 0.4, 1e-12);
+  SignalFrame f = frame4(10.2, std::nan(""));
+  f.state[3] = SignalState::kNotFinite;
+  const auto& b = step_at(c, m, f, 12 * kMs);
+  EXPECT_EQ(b.state, LoopState::kTracking);
+  EXPECT_EQ(b.model_variant, 1 + 3);
+  EXPECT_NEAR(b.delta_r[0], 0.2, 1e-12);  // signal 0 alone, with weight 1, and no NaN
+  const auto& back = step_at(c, m, frame4(10.2, 40.4), 24 * kMs);
+  EXPECT_EQ(back.model_variant, kFullModelVariant);  // recovered: back to the full model
+}
+
+TEST(ComputeStage, TwoLostSignalsHoldUntilTheirMaskIsSolvedThenGoOn) {
+  ComputeStage c;
+  ActiveModel m = redundant_model();
+  m.params.mask_wait_s = 0.5;
+  c.request(LoopRequest::kTrack);
+  SignalFrame f = frame4(10.2, std::nan(""));
+  f.state[3] = SignalState::kNotFinite;
+  f.state[2] = SignalState::kTimeout;
+  const auto& held = step_at(c, m, f, 0);
+  EXPECT_EQ(held.state, LoopState::kTracking);
+  EXPECT_EQ(held.model_variant, kNoModelVariant);
+  EXPECT_EQ(held.offset, PoseVector::Zero());
+  m.mask = 0b1100U;
+  m.mask_variant.observable = true;
+  m.mask_variant.jacobian(0, 0) = 1.0;
+  m.mask_variant.jacobian(1, 1) = 1.0;
+  const auto& moving = step_at(c, m, f, 100 * kMs);
+  EXPECT_EQ(moving.model_variant, kMaskModelVariant);
+  EXPECT_NEAR(moving.offset[0], -0.2 * m.params.kp, 1e-12);
+}
+
+TEST(ComputeStage, AnUnsolvedMaskFaultsAfterTheWait) {
+  ComputeStage c;
+  ActiveModel m = redundant_model();
+  m.params.mask_wait_s = 0.05;
+  c.request(LoopRequest::kTrack);
+  SignalFrame f = frame4(10.2, 40.0);
+  f.state[3] = SignalState::kTimeout;
+  f.state[2] = SignalState::kTimeout;
+  step_at(c, m, f, 0);
+  const auto& cmd = step_at(c, m, f, 60 * kMs);
+  EXPECT_EQ(cmd.fault, FaultCode::kSignalInvalid);
+  EXPECT_EQ(cmd.fault_detail, 2);  // the first lost signal, as a frame index
 }
 
 TEST(ComputeStage, WaitsForTheFirstFrameAndFaultsOnAStaleOne) {
@@ -238,6 +317,83 @@ TEST(ComputeStage, LinkResetClearsTheOffsetAndStopsMotion) {
   EXPECT_EQ(c.last().fault, FaultCode::kRobotLost);
   c.request(LoopRequest::kStop);
   EXPECT_EQ(step_at(c, xyz_model(), frame(10.5, 20.0, 30.0), 0).state, LoopState::kIdle);
+}
+
+RobotInput robot_at(double x) {
+  RobotInput in;
+  in.ipoc = 1;
+  in.has_pose = true;
+  in.pose << x, 0.0, 800.0, 0.0, 0.0, 0.0;
+  return in;
+}
+
+TEST(ComputeStage, TrainingFollowsThePlanRecordsEveryCycleAndEnds) {
+  ComputeStage c;
+  ActiveModel none;  // a training needs no model
+  none.params.cycle_s = 0.012;
+  ControlRequest r;
+  r.kind = LoopRequest::kTrain;
+  r.plan.sweeps = 1;
+  r.plan.sweep[0] = {Dof::Y, 0.6, 0.48};  // 0 → −0.6 → +0.6 → 0 in 40 cycles, 0.06 mm each
+  r.plan.settle_cycles = 2;
+  r.plan.nominal_cycles = 3;
+  r.plan.tail_cycles = 1;
+  c.request(r);
+  int rows = 0;
+  int nominal = 0;
+  double lowest = 0.0;
+  std::int64_t t = 0;
+  for (int cycle = 0; cycle < 60 && (cycle == 0 || c.last().state == LoopState::kTraining);
+       ++cycle, t += 12 * kMs) {
+    c.robot_input(robot_at(1000.0));
+    const auto& cmd = step_at(c, none, frame(10.0, 20.0, 30.0), t);
+    lowest = std::min(lowest, cmd.offset[1]);
+    EXPECT_EQ(cmd.offset[0], 0.0);  // the other DOFs stay still
+    if (const TrainingSample* row = c.training_sample()) {
+      ++rows;
+      nominal += row->nominal ? 1 : 0;
+      EXPECT_EQ(row->pose[0], 1000.0);
+      EXPECT_EQ(row->count, 3U);
+    }
+  }
+  EXPECT_EQ(c.last().state, LoopState::kIdle);
+  EXPECT_EQ(c.last().trainings_done, 1U);
+  EXPECT_EQ(nominal, 3);
+  EXPECT_EQ(rows, 3 + 40 + 1);
+  EXPECT_NEAR(lowest, -0.6, 1e-9);
+  EXPECT_NEAR(c.last().offset[1], 0.0, 1e-9);  // back at the nominal pose
+}
+
+TEST(ComputeStage, TrainingWithoutTheRobotPoseFaults) {
+  ComputeStage c;
+  ControlRequest r;
+  r.kind = LoopRequest::kTrain;
+  r.plan.sweeps = 1;
+  r.plan.sweep[0] = {Dof::X, 1.0, 1.0};
+  c.request(r);
+  RobotInput in;
+  in.has_pose = false;
+  c.robot_input(in);
+  EXPECT_EQ(step_at(c, ActiveModel{}, frame(10.0, 20.0, 30.0), 0).fault, FaultCode::kNoRobotPose);
+}
+
+TEST(ComputeStage, TrainingMotionStillObeysTheSafetyLimits) {
+  ComputeStage c;
+  ActiveModel m;
+  m.params.max_step_mm = 0.01;  // the plan's 0.06 mm per cycle is too fast for this
+  ControlRequest r;
+  r.kind = LoopRequest::kTrain;
+  r.plan.sweeps = 1;
+  r.plan.sweep[0] = {Dof::Y, 0.6, 0.48};
+  r.plan.settle_cycles = 0;
+  r.plan.nominal_cycles = 1;
+  c.request(r);
+  for (int i = 0; i < 5; ++i) {
+    c.robot_input(robot_at(1000.0));
+    step_at(c, m, frame(10.0, 20.0, 30.0), i * 12 * kMs);
+  }
+  EXPECT_EQ(c.last().fault, FaultCode::kStepLimit);
+  EXPECT_EQ(c.last().fault_detail, 1);
 }
 
 }  // namespace

@@ -9,10 +9,12 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mpos/hal/dof.hpp"
+#include "mpos/training/response_fit.hpp"
 #include "mpos/training/solver.hpp"
 
 namespace mpos {
@@ -25,6 +27,7 @@ struct ModelProvenance {
   std::string trace_digest;  // FNV-1a 64 of the trace file's bytes, hex; empty if unknown
   std::string created;       // ISO 8601 UTC
   SolveOptions options;
+  std::optional<RobotResponse> response;  // measured by a daemon training; absent from `solve`
 };
 
 // What the daemon needs of a model file.
@@ -39,6 +42,10 @@ struct Model {
   std::size_t samples_used = 0;
   std::size_t samples_excluded = 0;
   std::string source_trace;
+  std::string trace_digest;  // source_trace_fnv1a64; empty if the file had none
+  double min_r2 = 0.9;       // the options the model was solved with
+  double rank_tolerance = 0.1;
+  std::optional<RobotResponse> response;
 };
 
 std::string format_model(const Solution& solution, const ModelProvenance& provenance);

@@ -15,9 +15,16 @@ namespace mpos::rt {
 using ModelJacobian =
     Eigen::Matrix<double, static_cast<int>(kMaxSignals), static_cast<int>(kMaxDofs)>;
 
+// Which controller drives the loop (controller.hpp explains both).
+enum class ControllerKind : std::uint8_t { kProportional, kPredictive };
+
 struct LoopParams {
   double cycle_s = 0.012;
-  double kp = 0.2;
+  ControllerKind controller = ControllerKind::kPredictive;
+  double kp = 0.2;               // proportional: the paper's gain
+  double gain = 0.6;             // predictive: gain on the predicted deviation
+  int delay_cycles = 3;          // predictive: the robot's dead time, cycles (from the training)
+  double lag_s = 0.016;          // predictive: its first-order lag (from the training)
   double max_speed_mm_s = 10.0;  // the controller's own limit (normal motion)
   double max_speed_deg_s = 1.0;
   double max_step_mm = 0.5;  // safety limits: exceeding one is a fault
@@ -30,7 +37,23 @@ struct LoopParams {
   double tolerance_deg = 0.001;
   double hold_s = 0.12;
   double timeout_s = 20.0;  // positioning that has not converged by then is a fault
+  // Two or more signals lost at once: the non-RT side solves a model for that mask; motion
+  // holds meanwhile, and stops with a fault if none has come by then.
+  double mask_wait_s = 0.5;
 };
+
+// J for one set of usable signals: the model solved again with some signals left out (their rows
+// are zero), or the verdict that the rest cannot see every controlled DOF.
+struct ModelVariant {
+  bool observable = false;
+  Dof blind_dof = Dof::X;  // when not observable: the DOF the remaining signals cannot see
+  ModelJacobian jacobian = ModelJacobian::Zero();
+};
+
+// model_variant values in CorrectionCommand besides 1 + i (the variant without model signal i).
+inline constexpr std::uint8_t kFullModelVariant = 0;
+inline constexpr std::uint8_t kMaskModelVariant = 255;
+inline constexpr std::uint8_t kNoModelVariant = 254;  // no variant for the current mask (yet)
 
 struct ActiveModel {
   std::uint64_t version = 0;                            // 0: no model loaded
@@ -40,6 +63,11 @@ struct ActiveModel {
   std::array<Dof, kMaxDofs> dof{};                      // model column j drives DOF dof[j]
   SignalVector s0 = SignalVector::Zero();
   ModelJacobian jacobian = ModelJacobian::Zero();
+  // Solved at training time, so losing any one signal switches J within the cycle it is seen.
+  std::array<ModelVariant, kMaxSignals> without{};
+  // One more mask (two or more signals lost), solved on demand by the non-RT side.
+  std::uint64_t mask = 0;  // bit i: model signal i left out; 0: none solved
+  ModelVariant mask_variant;
   LoopParams params;
 };
 

@@ -1,18 +1,40 @@
 #pragma once
 // The compute stage's logic, one call per cycle (the thread around it is in pipeline.hpp):
-// Δs = s − s0, Δr = Jᵀ·Δs (paper eq. 18), the controller, the safety limits and the stop
-// criterion. No heap, no locks, no I/O: fixed-size Eigen products only.
+// Δs = s − s0, the J for the signals valid this cycle, Δr = Jᵀ·Δs (paper eq. 18), the
+// controller, the safety limits, the stop criterion, and the training motion with its
+// recording. No heap, no locks, no I/O: fixed-size Eigen products only.
 
 #include <array>
 #include <cstdint>
 
+#include "mpos/hal/robot_link.hpp"
 #include "mpos/hal/signal_frame.hpp"
+#include "mpos/hal/training_plan.hpp"
 #include "mpos/rt/active_model.hpp"
+#include "mpos/rt/controller.hpp"
 #include "mpos/rt/correction.hpp"
 
 namespace mpos::rt {
 
-enum class LoopRequest : std::uint8_t { kPosition, kTrack, kStop };
+enum class LoopRequest : std::uint8_t { kPosition, kTrack, kStop, kTrain };
+
+// What the control side asks for; the plan matters for kTrain only.
+struct ControlRequest {
+  LoopRequest kind = LoopRequest::kStop;
+  TrainingPlan plan;
+};
+
+// One row of the training trace, handed to the non-RT side through a ring.
+struct TrainingSample {
+  std::uint64_t ipoc = 0;
+  std::int64_t t_ns = 0;
+  bool nominal = false;                  // in the nominal window: r0 and s0 are averaged over these
+  PoseVector pose = PoseVector::Zero();  // <RIst> of the newest packet
+  PoseVector commanded = PoseVector::Zero();  // offset in force before this cycle's step
+  std::uint32_t count = 0;                    // signals in the frame
+  SignalVector values = SignalVector::Zero();
+  std::array<SignalState, kMaxSignals> state{};
+};
 
 // fault_detail of kSignalInvalid when the whole frame is stale rather than one signal invalid.
 inline constexpr std::uint8_t kStaleFrameDetail = 255;
@@ -20,7 +42,11 @@ inline constexpr std::uint8_t kStaleFrameDetail = 255;
 class ComputeStage {
  public:
   // A request from the control side, applied at the next cycle.
+  void request(const ControlRequest& r) noexcept;
   void request(LoopRequest r) noexcept;
+
+  // The newest robot packet (its pose is recorded by the training).
+  void robot_input(const RobotInput& in) noexcept;
 
   // The robot link restarted (new RSI session) or went silent: the robot's offset is gone, so
   // ours is reset and any motion stops.
@@ -31,29 +57,52 @@ class ComputeStage {
 
   const CorrectionCommand& last() const noexcept { return cmd_; }
 
+  // The training row the last step recorded, or nullptr.
+  const TrainingSample* training_sample() const noexcept {
+    return sample_ready_ ? &sample_ : nullptr;
+  }
+
  private:
   void fault(FaultCode code, std::size_t detail) noexcept;
-  bool within_tolerance(const ActiveModel& model) const noexcept;
+  void start(LoopRequest kind, const TrainingPlan& plan, std::int64_t now_ns) noexcept;
+  const ModelJacobian* select_jacobian(const ActiveModel& model, bool& blind,
+                                       Dof& blind_dof) noexcept;
+  bool converged(const ActiveModel& model) noexcept;
+  void training_step(const ActiveModel& model, const SignalFrame& frame,
+                     std::int64_t now_ns) noexcept;
+  // Checks the safety limits and adds the increment; a violation is a fault and adds nothing.
+  bool apply(const PoseVector& inc, const LoopParams& p, std::int64_t now_ns) noexcept;
+  bool within_rate(const PoseVector& inc, const LoopParams& p, std::int64_t now,
+                   std::size_t& dof) noexcept;
 
   // The correction of the last second, per DOF: increments in a ring of cycles and their sum.
   static constexpr std::size_t kRateWindow = 1024;  // ≥ one second of 1 ms cycles
-  bool within_rate(const PoseVector& inc, const LoopParams& p, std::int64_t now,
-                   std::size_t& dof) noexcept;
   std::array<PoseVector, kRateWindow> recent_{};
   std::array<std::int64_t, kRateWindow> recent_at_{};
   std::size_t recent_head_ = 0;  // next slot to write
   std::size_t recent_count_ = 0;
   PoseVector recent_sum_ = PoseVector::Zero();  // of |increment| over the window
 
-  CorrectionCommand cmd_;
-  bool pending_ = false;
-  LoopRequest pending_request_ = LoopRequest::kStop;
-  std::int64_t started_ns_ = 0;
-  std::int64_t in_tolerance_since_ns_ = -1;
-};
+  // Δr over the hold time, for the stop criterion: its mean must be within tolerance.
+  std::array<PoseVector, kRateWindow> held_{};
+  std::size_t held_head_ = 0;
+  std::size_t held_count_ = 0;
+  PoseVector held_sum_ = PoseVector::Zero();
 
-// The controller on its own, for tests and the benchmark: the increment −Kp·Δr, scaled down
-// uniformly (translation and rotation each) so it never exceeds the configured speed.
-PoseVector controller_increment(const PoseVector& delta_r, const LoopParams& p) noexcept;
+  CorrectionCommand cmd_;
+  Controller controller_;
+  bool pending_ = false;
+  ControlRequest pending_request_;
+  std::int64_t started_ns_ = 0;
+  std::int64_t mask_wait_since_ns_ = -1;  // waiting for the non-RT side to solve a mask
+
+  TrainingPlan plan_;
+  PoseVector training_base_ = PoseVector::Zero();
+  TrainingSample sample_;
+  bool sample_ready_ = false;
+
+  PoseVector robot_pose_ = PoseVector::Zero();
+  bool has_robot_pose_ = false;
+};
 
 }  // namespace mpos::rt

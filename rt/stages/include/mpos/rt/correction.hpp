@@ -16,6 +16,7 @@ enum class LoopState : std::uint8_t {
   kTracking,     // correcting without end (a moving part)
   kDone,         // positioning converged; holding
   kFault,        // motion stopped; see FaultCode
+  kTraining,     // moving along the training plan and recording the trace
 };
 
 enum class FaultCode : std::uint8_t {
@@ -28,6 +29,8 @@ enum class FaultCode : std::uint8_t {
   kOffsetLimit,
   kTimeout,
   kRobotLost,
+  kUnobservable,  // the signals still valid cannot see a controlled DOF (fault_detail: the DOF)
+  kNoRobotPose,   // training needs the robot's pose (<RIst>) in every packet
 };
 
 const char* to_string(LoopState s);
@@ -40,7 +43,12 @@ struct CorrectionCommand {
   PoseVector delta_r = PoseVector::Zero();  // Δr = Jᵀ·Δs of this cycle, for telemetry
   LoopState state = LoopState::kIdle;
   FaultCode fault = FaultCode::kNone;
-  std::uint8_t fault_detail = 0;  // the signal or DOF index the fault names
+  std::uint8_t fault_detail = 0;      // the signal or DOF index the fault names
+  std::uint64_t invalid_mask = 0;     // bit i: model signal i is invalid this cycle
+  std::uint8_t model_variant = 0;     // kFullModelVariant, 1 + i (without signal i), or the mask's
+  std::uint64_t ipoc = 0;             // of the newest robot packet when this was computed
+  std::uint64_t trainings_done = 0;   // completed training motions since start
+  std::uint32_t training_cycles = 0;  // cycles of the current or last training
 };
 
 }  // namespace mpos::rt

@@ -40,6 +40,10 @@ struct PipelineConfig {
   std::int64_t acquisition_period_ns = 4'000'000;
   RsiParams rsi;
   std::size_t ring_capacity = 256;
+  std::size_t training_ring_capacity = 8192;  // rows of trace in flight to the non-RT side
+  // Index among the robot's input tags of the robot program's request flag (−1: none): a rising
+  // edge starts positioning, a falling edge stops (the hand-back).
+  int request_tag = -1;
 };
 
 // What the RSI thread tells the compute stage besides the packets themselves.
@@ -52,10 +56,22 @@ struct RobotSample {
 
 // A problem seen on the RT side, reported through a ring and logged by the non-RT side.
 struct RtEvent {
-  enum class Kind : std::uint8_t { kMalformed, kLinkError, kSendFailed, kSilent, kRestart, kFault };
+  enum class Kind : std::uint8_t {
+    kMalformed,
+    kLinkError,
+    kSendFailed,
+    kSilent,
+    kRestart,
+    kFault,        // compute: value = IPOC, code = FaultCode, detail_index = its detail
+    kModelSwitch,  // compute: value = IPOC, code = model variant, mask = invalid signals
+    kState,        // compute: value = IPOC, code = the new LoopState
+  };
   Kind kind = Kind::kMalformed;
   std::int64_t at_ns = 0;
   std::uint64_t value = 0;
+  std::uint32_t code = 0;
+  std::uint32_t detail_index = 0;
+  std::uint64_t mask = 0;
   const char* detail = "";  // a static string (never freed)
 };
 
@@ -102,8 +118,17 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
 
   // Non-RT side.
   void publish_model(const ActiveModel& model) { model_.publish(model); }
-  bool request(LoopRequest r) noexcept { return requests_.try_push(r); }
-  bool pop_event(RtEvent& e) noexcept { return events_.try_pop(e); }
+  bool request(const ControlRequest& r) noexcept { return requests_.try_push(r); }
+  bool request(LoopRequest r) noexcept {
+    ControlRequest c;
+    c.kind = r;
+    return requests_.try_push(c);
+  }
+  // Rows of the training trace, in cycle order; a full ring drops rows (see training_drops()).
+  bool pop_training_sample(TrainingSample& s) noexcept { return training_.try_pop(s); }
+  std::uint64_t training_drops() const noexcept { return training_.dropped(); }
+  // Events of the RSI thread, then of the compute thread (each ring is in order).
+  bool pop_event(RtEvent& e) noexcept { return events_.try_pop(e) || compute_events_.try_pop(e); }
 
   const LinkCounters& link_counters() const noexcept { return counters_; }
   CorrectionCommand last_command() noexcept;  // newest command the compute stage produced
@@ -124,6 +149,8 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   void compute_loop() noexcept;
   void acquisition_loop() noexcept;
   void event(RtEvent::Kind kind, std::uint64_t value, const char* detail) noexcept;
+  void report_changes(const CorrectionCommand& cmd, LoopState& last_state,
+                      std::uint8_t& last_variant) noexcept;
 
   PipelineConfig config_;
   RobotLink& link_;
@@ -136,8 +163,10 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   SpscRing<CorrectionCommand> commands_;          // compute → RSI
   SpscRing<RobotSample> robot_samples_;           // RSI → compute
   SpscRing<RobotInput> to_acquisition_;           // RSI → acquisition (input tags)
-  SpscRing<LoopRequest> requests_;                // non-RT → compute
-  SpscRing<RtEvent> events_;                      // RSI → non-RT (the only producer of events)
+  SpscRing<ControlRequest> requests_;             // non-RT → compute
+  SpscRing<TrainingSample> training_;             // compute → non-RT (the training trace)
+  SpscRing<RtEvent> events_;                      // RSI → non-RT
+  SpscRing<RtEvent> compute_events_;              // compute → non-RT
   TripleBuffer<ActiveModel> model_;               // non-RT → compute
   TripleBuffer<CorrectionCommand> command_view_;  // compute → non-RT
   TripleBuffer<SignalFrame> frame_view_;          // acquisition → non-RT

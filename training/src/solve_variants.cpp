@@ -1,0 +1,82 @@
+#include "mpos/training/solve_variants.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace mpos {
+
+std::vector<std::size_t> signal_columns(const Trace& trace, const std::vector<std::string>& names) {
+  std::vector<std::size_t> out;
+  for (const std::string& name : names) {
+    const auto it = std::find(trace.signals.begin(), trace.signals.end(), name);
+    if (it == trace.signals.end()) {
+      throw std::invalid_argument("signal '" + name + "' is not in the trace");
+    }
+    out.push_back(static_cast<std::size_t>(it - trace.signals.begin()));
+  }
+  return out;
+}
+
+std::vector<std::size_t> dof_columns(const Trace& trace, const std::vector<Dof>& dofs) {
+  std::vector<std::size_t> out;
+  for (const Dof d : dofs) {
+    const auto it = std::find(trace.dofs.begin(), trace.dofs.end(), d);
+    if (it == trace.dofs.end()) {
+      throw std::invalid_argument("DOF " + std::string(dof_name(d)) + " is not in the trace");
+    }
+    out.push_back(static_cast<std::size_t>(it - trace.dofs.begin()));
+  }
+  return out;
+}
+
+ModelVariantSolution solve_variant(const Trace& trace, const std::vector<std::string>& signals,
+                                   const std::vector<Dof>& dofs,
+                                   const std::vector<std::string>& dropped,
+                                   const SolveOptions& options) {
+  ModelVariantSolution v;
+  v.dropped = dropped;
+  v.jacobian = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(signals.size()),
+                                     static_cast<Eigen::Index>(dofs.size()));
+  std::vector<std::string> kept;
+  for (const std::string& s : signals) {
+    if (std::find(dropped.begin(), dropped.end(), s) == dropped.end()) {
+      kept.push_back(s);
+    }
+  }
+  for (const std::string& d : dropped) {
+    if (std::find(signals.begin(), signals.end(), d) == signals.end()) {
+      throw std::invalid_argument("signal '" + d + "' is not in the model");
+    }
+  }
+  v.blind_dof = dofs.front();
+  if (kept.empty()) {
+    v.reason = "no signal left";
+    return v;
+  }
+  SolveOptions o = options;
+  o.signal_columns = signal_columns(trace, kept);
+  o.dof_columns = dof_columns(trace, dofs);
+  Solution s;
+  try {
+    s = solve(trace, o);
+  } catch (const NoSolution& e) {
+    v.reason = e.what();
+    return v;
+  }
+  for (const DofFigures& f : s.dof_figures) {
+    if (f.poorly_observable || !(f.r2 >= options.min_r2)) {
+      v.blind_dof = f.dof;
+      v.reason = f.reason.empty() ? "R² below the minimum" : f.reason;
+      return v;
+    }
+  }
+  v.observable = true;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const auto row = static_cast<Eigen::Index>(std::find(signals.begin(), signals.end(), kept[i]) -
+                                               signals.begin());
+    v.jacobian.row(row) = s.jacobian.row(static_cast<Eigen::Index>(i));
+  }
+  return v;
+}
+
+}  // namespace mpos
