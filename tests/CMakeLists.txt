@@ -31,3 +31,25 @@ add_test(NAME e2e_sigterm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_sigterm.sh ${CMAKE_BINARY_DIR}/bin
           ${PROJECT_SOURCE_DIR} 49330)
 set_tests_properties(e2e_sigterm PROPERTIES RUN_SERIAL TRUE TIMEOUT 60)
+
+# The simulated cell end to end (issue 4's acceptance): training, positioning through the robot
+# program's RSI tags, sensor failure. One at a time: they run the robot in real time.
+set(port 49500)
+foreach(cycle 4 12)
+  foreach(mode relative absolute)
+    add_test(NAME e2e_cell_accuracy_${cycle}ms_${mode}
+      COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_cell.py ${CMAKE_BINARY_DIR}/bin
+              accuracy ${cycle} ${mode} ${port})
+    set_tests_properties(e2e_cell_accuracy_${cycle}ms_${mode} PROPERTIES RUN_SERIAL TRUE
+                         TIMEOUT 180)
+    math(EXPR port "${port} + 1")
+  endforeach()
+endforeach()
+add_test(NAME e2e_cell_sensor_failure
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_cell.py ${CMAKE_BINARY_DIR}/bin
+          failure 49510)
+add_test(NAME e2e_cell_observability
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_cell.py ${CMAKE_BINARY_DIR}/bin
+          observability 49511)
+set_tests_properties(e2e_cell_sensor_failure e2e_cell_observability PROPERTIES RUN_SERIAL TRUE
+                     TIMEOUT 180)

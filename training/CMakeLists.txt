@@ -24,6 +24,7 @@ if(MPOS_BUILD_TESTS)
     tests/test_solver.cpp
     tests/test_model_file.cpp
     tests/test_training_profile.cpp
+    tests/test_solve_variants.cpp
     LIBS mpos_training)
   target_include_directories(training_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endif()

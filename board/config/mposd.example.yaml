@@ -21,10 +21,12 @@ robot:
   correction_mode: relative # relative: each RKorr adds to the offset; absolute: RKorr is the offset
   silence_cycles: 10        # cycles without a packet before the robot counts as gone (default 10)
   dofs: [X, Y, Z]           # RKorr components mposd drives; the others are sent as 0 (default X, Y, Z)
-  input_tags: [AK.A1, AK.A2, AK.A3, AK.A4]  # values read from <Rob>: Name or Group.attr (default none)
+  input_tags: [AK.A1, AK.A2, AK.A3, AK.A4, In.i1]  # values read from <Rob>: Name or Group.attr (default none)
   status_tag: DiO           # output tags written in <Sen> for the robot program (default: not sent)
   done_tag: Out.o1
   fault_tag: Out.o2
+  request_tag: In.i1        # input tag: the robot program's request flag; rising edge = position,
+                            # falling edge = stop and hand back (default: none)
 
 acquisition_hz: 250         # signal acquisition rate, Hz (default 250)
 
@@ -51,7 +53,13 @@ udp_stream:                 # network sensors (see drivers/udp/README.md for the
 # model: /var/lib/mpos/model.json   # activated at start (from `mpos solve --out`); default none
 
 controller:
-  kp: 0.2                   # proportional gain on Δr per cycle (paper 4.3) (default 0.2)
+  kind: predictive          # predictive: P on the deviation predicted once the corrections in flight
+                            # have acted (a Smith predictor on the robot's measured dead time and
+                            # lag); proportional: the paper's −Kp·Δr (default predictive)
+  gain: 0.6                 # predictive: gain on the predicted deviation (default 0.6)
+  delay_cycles: 3           # predictive: robot dead time in cycles, until a training measured it (default 3)
+  lag_ms: 16                # predictive: robot first-order lag, ms, until a training measured it (default 16)
+  kp: 0.2                   # proportional: gain on Δr per cycle (paper 4.3) (default 0.2)
   max_speed_mm_s: 10.0      # the controller never commands faster, mm/s (default 10)
   max_speed_deg_s: 1.0      # deg/s (default 1)
 
@@ -62,6 +70,24 @@ limits:                     # safety: exceeding one stops motion with a fault; n
   max_offset_deg: 2.0       # deg (default 2)
   max_rate_mm_s: 25.0       # correction within any one second, mm (default 25)
   max_rate_deg_s: 2.5       # deg (default 2.5)
+
+positioning:                # the stop criterion (paper 4.3): the mean Δr over the hold time is
+                            # within tolerance on every controlled DOF
+  tolerance_mm: 0.01        # (default 0.01)
+  tolerance_deg: 0.001      # (default 0.001)
+  hold_ms: 120              # (default 120)
+  timeout_s: 20             # not converged by then: a fault (default 20)
+
+training:                   # `mpos train`: each DOF 0 → −range → +range → 0, the others still (paper 4.2)
+  dofs: [X, Y, Z]           # must be among robot.dofs (default X, Y, Z)
+  range_mm: 5.0             # (default 5)
+  range_deg: 0.5            # (default 0.5)
+  speed_mm_s: 5.0           # must pass the limits below (default 5)
+  speed_deg_s: 0.5          # (default 0.5)
+  settle_cycles: 25         # at rest before recording (default 25)
+  nominal_cycles: 50        # at rest, averaged for r0 and s0 (default 50)
+  min_r2: 0.99              # a model with a DOF below this is not activated unless forced (default 0.99)
+  directory: /var/lib/mpos  # trace-<time>.csv and model-<time>.json are written here (default /var/lib/mpos)
 
 control:
   socket: /run/mpos/mposd.sock  # Unix socket for the mpos CLI (default /run/mpos/mposd.sock)

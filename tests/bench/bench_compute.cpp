@@ -28,6 +28,7 @@ mpos::rt::ActiveModel full_model() {
     m.jacobian.data()[i] = 0.01 * unit(rng);
   }
   m.params.kp = 1e-6;  // keep the offset small over millions of iterations
+  m.params.gain = 1e-6;
   m.params.max_offset_mm = 1e9;
   m.params.max_offset_deg = 1e9;
   return m;

@@ -95,6 +95,24 @@ TEST_F(DaemonConfigTest, RejectsAControllerFasterThanTheSafetyLimit) {
   expect_error("controller:\n  max_speed_mm_s: 100\n", 2, "exceeds limits.max_step_mm");
 }
 
+TEST_F(DaemonConfigTest, ChecksTheTrainingAndPositioningKeys) {
+  expect_error("robot:\n  input_tags: [AK.A1]\n  request_tag: In.i1\n", 3, "not one of");
+  expect_error("training:\n  dofs: [X, B]\n", 2, "robot.dofs does not drive");
+  expect_error("training:\n  speed_mm_s: 60\n", 2, "training speed exceeds");
+  expect_error("training:\n  range_mm: 20\n", 2, "training range exceeds");
+  expect_error("controller:\n  kind: pid\n", 2, "kind");
+  expect_error("positioning:\n  tolerance_mm: -1\n", 2, "tolerance_mm");
+  const DaemonConfig c = load_daemon_config(
+      write("robot:\n  input_tags: [In.i1]\n  request_tag: In.i1\npositioning:\n  hold_ms: "
+            "200\ntraining:\n  dofs: [Y]\n  directory: /tmp/x\ncontroller:\n  kind: "
+            "proportional\n"));
+  EXPECT_EQ(c.robot.request_tag, "In.i1");
+  EXPECT_DOUBLE_EQ(c.positioning.hold_ms, 200.0);
+  EXPECT_EQ(c.training.dofs, std::vector<Dof>{Dof::Y});
+  EXPECT_EQ(c.training.directory, "/tmp/x");
+  EXPECT_EQ(c.controller.kind, ControllerKind::kProportional);
+}
+
 TEST_F(DaemonConfigTest, ReportsSyntaxErrorsAndMissingFiles) {
   expect_error("robot: [\n", 2, "not valid YAML");
   EXPECT_THROW(load_daemon_config("/nonexistent/mposd.yaml"), FileError);

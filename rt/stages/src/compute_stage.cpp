@@ -10,6 +10,10 @@ namespace {
 
 constexpr Eigen::Index kRotation = 3;  // X, Y, Z at 0..2; A, B, C at 3..5
 
+// The stop criterion's band for single samples, in tolerances: wide enough for sensor noise,
+// narrow enough to reject a motion sweeping through zero.
+constexpr double kSampleBand = 4.0;
+
 // A frame older than this means the acquisition thread has stalled.
 constexpr std::int64_t kMaxFrameAgeNs = 100'000'000;
 
@@ -129,12 +133,20 @@ bool ComputeStage::converged(const ActiveModel& model) noexcept {
   if (held_count_ < window) {
     return false;
   }
+  // Besides the mean: no single sample far out (a motion sweeping through zero has a small
+  // mean too), and nothing still in flight to the robot (it would move on after "done").
   const PoseVector mean = held_sum_ / static_cast<double>(held_count_);
   for (std::uint32_t j = 0; j < model.dofs; ++j) {
-    const Dof d = model.dof[j];
-    const double tol = is_rotational(d) ? p.tolerance_deg : p.tolerance_mm;
-    if (std::abs(mean[static_cast<Eigen::Index>(d)]) >= tol) {
+    const auto d = static_cast<Eigen::Index>(model.dof[j]);
+    const double tol = is_rotational(model.dof[j]) ? p.tolerance_deg : p.tolerance_mm;
+    if (std::abs(mean[d]) >= tol || std::abs(controller_.in_flight()[d]) >= tol) {
       return false;
+    }
+    for (std::size_t i = 0; i < held_count_; ++i) {
+      if (std::abs(held_[(held_head_ + kRateWindow - 1 - i) % kRateWindow][d]) >=
+          kSampleBand * tol) {
+        return false;
+      }
     }
   }
   return true;

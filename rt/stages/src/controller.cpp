@@ -28,15 +28,13 @@ void Controller::reset() noexcept {
   head_ = 0;
   filled_ = 0;
   response_.setZero();
+  in_flight_.setZero();
   base_.setZero();
   started_ = false;
 }
 
 PoseVector Controller::increment(const PoseVector& delta_r, const PoseVector& commanded,
                                  const LoopParams& p) noexcept {
-  if (p.controller == ControllerKind::kProportional) {
-    return controller_increment(delta_r, p);
-  }
   if (!started_) {
     // Whatever was commanded before this motion has long acted (or the robot would be moving).
     base_ = commanded;
@@ -56,7 +54,11 @@ PoseVector Controller::increment(const PoseVector& delta_r, const PoseVector& co
   response_ += alpha * (arriving - response_);
   // Δr shows the robot where response_ has taken it; what is still in flight will move it
   // further by (own − response_).
-  const PoseVector predicted = delta_r + (own - response_);
+  in_flight_ = own - response_;
+  if (p.controller == ControllerKind::kProportional) {
+    return controller_increment(delta_r, p);  // the model above only tells the stop criterion
+  }
+  const PoseVector predicted = delta_r + in_flight_;
   return limit_speed(-p.gain * predicted, p);
 }
 

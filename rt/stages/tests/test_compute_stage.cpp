@@ -100,6 +100,31 @@ TEST(ComputeStage, PositioningStopsAfterTheHoldTime) {
   EXPECT_EQ(step_at(c, m, frame(10.005, 20.0, 30.0), t).state, LoopState::kDone);
 }
 
+TEST(ComputeStage, AMotionSweepingThroughZeroDoesNotStopItThoughItsMeanIsZero) {
+  ActiveModel m = xyz_model();
+  m.params.kp = 1e-6;  // Δr is what the frames say
+  ComputeStage c;
+  c.request(LoopRequest::kPosition);
+  for (int k = 0; k <= 10; ++k) {
+    const double dr = 0.2 - 0.04 * k;  // +0.2 … −0.2 mm: mean 0 over the hold time
+    EXPECT_EQ(step_at(c, m, frame(10.0 + dr, 20.0, 30.0), k * 12 * kMs).state,
+              LoopState::kPositioning)
+        << k;
+  }
+}
+
+TEST(ComputeStage, NoiseAroundZeroWithinTheBandStops) {
+  ActiveModel m = xyz_model();
+  m.params.kp = 1e-6;
+  ComputeStage c;
+  c.request(LoopRequest::kPosition);
+  LoopState s = LoopState::kPositioning;
+  for (int k = 0; k <= 10; ++k) {
+    s = step_at(c, m, frame(10.0 + (k % 2 == 0 ? 0.02 : -0.02), 20.0, 30.0), k * 12 * kMs).state;
+  }
+  EXPECT_EQ(s, LoopState::kDone);  // single samples at 2× the tolerance, the mean within it
+}
+
 TEST(ComputeStage, AZeroCrossingDoesNotStopIt) {
   ActiveModel m = xyz_model();
   ComputeStage c;

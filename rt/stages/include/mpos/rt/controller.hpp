@@ -41,6 +41,9 @@ class Controller {
 
   // The predictor's estimate of how much of `commanded` the robot has carried out.
   const PoseVector& predicted_response() const noexcept { return response_; }
+  // What has been commanded but, by the response model, not carried out yet (either kind of
+  // controller): the robot is still moving while this is not small.
+  const PoseVector& in_flight() const noexcept { return in_flight_; }
 
   static constexpr int kMaxDelayCycles = 63;
 
@@ -51,6 +54,7 @@ class Controller {
   std::size_t filled_ = 0;
   PoseVector base_ = PoseVector::Zero();      // commanded offset when the motion began
   PoseVector response_ = PoseVector::Zero();  // modelled robot offset (relative to base_)
+  PoseVector in_flight_ = PoseVector::Zero();
   bool started_ = false;
 };
 

@@ -1,0 +1,150 @@
+"""Runs mposd against mpos-cellsim over loopback: the simulated cell end to end.
+
+Used by the demo (scripts/demo_cell.py) and the acceptance tests (tests/e2e/test_cell.py).
+Only the standard library: the tools talk through their command lines and control sockets.
+"""
+import json
+import os
+import subprocess
+import time
+
+
+class CellError(RuntimeError):
+    pass
+
+
+class Cell:
+    def __init__(self, bin_dir, tmp, cycle_ms=12, mode="relative", port=49500, seed=1,
+                 training_dofs=("X", "Y", "Z", "A"), controller="predictive", extra_yaml="",
+                 cellsim_args=()):
+        self.bin = bin_dir
+        self.tmp = tmp
+        self.cycle_ms = cycle_ms
+        self.mode = mode
+        self.port = port
+        self.seed = seed
+        self.training_dofs = list(training_dofs)
+        self.controller = controller
+        self.extra_yaml = extra_yaml
+        self.cellsim_args = list(cellsim_args)
+        self.cell_sock = os.path.join(tmp, "cell.sock")
+        self.mposd_sock = os.path.join(tmp, "mposd.sock")
+        self.procs = []
+
+    def config(self):
+        dofs = ", ".join(self.training_dofs)
+        return f"""# written by scripts/cell_harness.py
+rt: {{lock_memory: false, cpu_dma_latency: false}}
+robot:
+  listen_address: 127.0.0.1
+  listen_port: {self.port}
+  robot_address: 127.0.0.1
+  cycle_ms: {self.cycle_ms}
+  correction_mode: {self.mode}
+  dofs: [{dofs}]
+  input_tags: [AK.A1, AK.A2, AK.A3, AK.A4, In.i1]
+  status_tag: DiO
+  done_tag: Out.o1
+  fault_tag: Out.o2
+  request_tag: In.i1
+signals:
+  - {{name: s1, source: rsi, tag: AK.A1, min: 20, max: 150, timeout_ms: 50, max_jump: 2}}
+  - {{name: s2, source: rsi, tag: AK.A2, min: 20, max: 150, timeout_ms: 50, max_jump: 2}}
+  - {{name: s3, source: rsi, tag: AK.A3, min: 20, max: 150, timeout_ms: 50, max_jump: 2}}
+  - {{name: s4, source: rsi, tag: AK.A4, min: 20, max: 150, timeout_ms: 50, max_jump: 2}}
+controller: {{kind: {self.controller}}}
+positioning: {{tolerance_mm: 0.01, tolerance_deg: 0.01, hold_ms: 120, timeout_s: 20}}
+training:
+  dofs: [{dofs}]
+  range_mm: 5
+  range_deg: 0.5
+  speed_mm_s: 10
+  speed_deg_s: 1
+  directory: {self.tmp}/training
+control: {{socket: {self.mposd_sock}}}
+{self.extra_yaml}"""
+
+    def start(self):
+        with open(os.path.join(self.tmp, "mposd.yaml"), "w") as f:
+            f.write(self.config())
+        cell_log = open(os.path.join(self.tmp, "cellsim.log"), "w")
+        self.procs.append(subprocess.Popen(
+            [f"{self.bin}/mpos-cellsim", "--address", "127.0.0.1", "--port", str(self.port),
+             "--cycle-ms", str(self.cycle_ms), "--mode", self.mode, "--control", self.cell_sock,
+             "--seed", str(self.seed), "--csv", os.path.join(self.tmp, "cell.csv")]
+            + self.cellsim_args, stdout=cell_log, stderr=subprocess.STDOUT))
+        mposd_log = open(os.path.join(self.tmp, "mposd.log"), "w")
+        self.procs.append(subprocess.Popen(
+            [f"{self.bin}/mposd", "--config", os.path.join(self.tmp, "mposd.yaml")],
+            stdout=mposd_log, stderr=subprocess.STDOUT))
+        self._wait_for(self.cell_sock)
+        self._wait_for(self.mposd_sock)
+        # mposd must see the robot before a training can start.
+        deadline = time.time() + 10
+        while not self.status()["robot_connected"]:
+            if time.time() > deadline:
+                raise CellError("mposd never saw the simulated robot: see " + self.tmp)
+            time.sleep(0.05)
+
+    def _wait_for(self, path):
+        deadline = time.time() + 10
+        while not os.path.exists(path):
+            for p in self.procs:
+                if p.poll() is not None:
+                    raise CellError(f"{p.args[0]} exited with {p.returncode}: see {self.tmp}")
+            if time.time() > deadline:
+                raise CellError(f"{path} did not appear")
+            time.sleep(0.05)
+
+    def stop(self):
+        for p in reversed(self.procs):
+            if p.poll() is None:
+                p.terminate()
+        for p in self.procs:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        self.procs = []
+
+    def cell(self, *words):
+        out = subprocess.run([f"{self.bin}/mpos-cellsim", "ctl", "--control", self.cell_sock]
+                             + [str(w) for w in words], capture_output=True, text=True)
+        if out.returncode != 0:
+            raise CellError(f"cellsim {' '.join(map(str, words))}: {out.stdout}{out.stderr}")
+        text = out.stdout.strip()
+        return json.loads(text) if text.startswith("{") else text
+
+    def mpos(self, *args, check=True):
+        out = subprocess.run([f"{self.bin}/mpos"] + [str(a) for a in args]
+                             + ["--socket", self.mposd_sock], capture_output=True, text=True)
+        if check and out.returncode != 0:
+            raise CellError(f"mpos {' '.join(map(str, args))} exited {out.returncode}: "
+                            f"{out.stdout}{out.stderr}")
+        return out
+
+    def status(self):
+        return json.loads(self.mpos("status").stdout)
+
+    def train(self, force=False):
+        self.cell("home")
+        time.sleep(0.5)
+        out = self.mpos("train", *(["--force"] if force else []), check=False)
+        training = json.loads(self.mpos("training").stdout)
+        return out, training
+
+    def position(self, part, kill=None, kill_after_s=0.3, timeout_s=30):
+        """A new part, the robot program's positioning through the RSI tags; optionally a sensor
+        fault while it runs. Returns the cellsim's program record."""
+        self.cell("part", *part)
+        self.cell("program", "position", timeout_s)
+        if kill:
+            deadline = time.time() + 10
+            while self.cell("status")["program"]["state"] != "positioning":
+                if time.time() > deadline:
+                    raise CellError("the robot program never started positioning")
+                time.sleep(0.01)
+            time.sleep(kill_after_s)
+            self.cell("fault", *kill)
+        status = self.cell("wait", timeout_s + 5)
+        return status

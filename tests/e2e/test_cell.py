@@ -1,0 +1,170 @@
+#!/usr/bin/env python3
+"""Acceptance tests of issue 4 against the simulated cell (mpos-cellsim), over loopback.
+
+  accuracy CYCLE MODE PORT   train X, Y, Z, A; R² of each above 0.99; three parts off by up to
+                             5 mm and 0.5° positioned through the robot program's RSI tags to a
+                             true error below 0.02 mm; no late answer, no step above the limit
+  failure PORT               train X, Y, Z (four signals); a sensor killed mid-positioning: it
+                             still converges and J switched within the cycle the loss was seen;
+                             a second kill leaves Y blind: safe stop, zero corrections, the fault
+                             names Y
+  observability PORT         train X, Y, Z, B: B is flagged and the model is not activated
+Usage: test_cell.py BIN_DIR CASE ARGS...
+"""
+import os
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"))
+from cell_harness import Cell  # noqa: E402
+
+MAX_STEP_MM = 0.5  # mposd's default limits.max_step_mm
+MAX_STEP_DEG = 0.05
+PARTS = [(5, -3, 2, 0.5, 0, 0), (-4, 5, -5, -0.5, 0, 0), (2.5, 1.5, -3.5, 0.25, 0, 0)]
+
+problems = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        problems.append(what)
+
+
+def rt_kernel():
+    try:
+        return open("/sys/kernel/realtime").read().strip() == "1"
+    except OSError:
+        return False
+
+
+def check_robot_side(cell):
+    s = cell.cell("status")
+    c = s["counters"]
+    # On this development VM the scheduler stalls for milliseconds now and then; on PREEMPT_RT
+    # no answer may be late (the same rule as e2e_rsi_*).
+    allowed = 0 if rt_kernel() else max(3, c["packets"] // 200)
+    check(c["late"] <= allowed, f"robot saw {c['late']} late answers of {c['packets']} "
+          f"(allowed here: {allowed})")
+    check(not s["stopped"], "the robot kept RSI running")
+    step = s["max_step"]
+    check(all(abs(step[d]) <= MAX_STEP_MM + 1e-9 for d in "XYZ")
+          and all(abs(step[d]) <= MAX_STEP_DEG + 1e-9 for d in "ABC"),
+          f"largest correction step the robot saw {step} within the limits")
+
+
+def true_error_ok(program, label):
+    e = program["true_error"]
+    worst = max(abs(e[d]) for d in "XYZ")
+    check(program["state"] == "done" and worst < 0.02,
+          f"{label}: {program['state']} after {program['cycles']} cycles "
+          f"({program['seconds']:.3f} s), true error X {e['X']:+.4f} Y {e['Y']:+.4f} "
+          f"Z {e['Z']:+.4f} mm")
+
+
+def accuracy(bin_dir, tmp, cycle, mode, port):
+    cell = Cell(bin_dir, tmp, cycle_ms=int(cycle), mode=mode, port=int(port))
+    cell.start()
+    try:
+        out, t = cell.train()
+        check(t.get("state") == "done" and t.get("activated"), f"training: {t.get('state')}, "
+              f"activated {t.get('activated')} {t.get('error', '')}")
+        r2 = t.get("r2", {})
+        for d in ("X", "Y", "Z", "A"):
+            check(r2.get(d, 0) > 0.99, f"R² of {d} = {r2.get(d)}")
+        for part in PARTS:
+            program = cell.position(part)["program"]
+            true_error_ok(program, f"part {part}")
+        check(cell.status()["fault"] == "none", "mposd reports no fault")
+        check_robot_side(cell)
+    finally:
+        cell.stop()
+
+
+def history_event(status, event, **match):
+    for h in status["history"]:
+        if h.get("event") == event and all(h.get(k) == v for k, v in match.items()):
+            return h
+    return None
+
+
+def failure(bin_dir, tmp, port):
+    cell = Cell(bin_dir, tmp, cycle_ms=12, mode="relative", port=int(port),
+                training_dofs=("X", "Y", "Z"))
+    cell.start()
+    try:
+        out, t = cell.train()
+        check(t.get("activated"), "training XYZ activated")
+        model = __import__("json").loads(cell.mpos("model").stdout)
+        blind = {v["dropped"][0]: v.get("blind_dof") for v in model["without"]
+                 if not v["observable"]}
+        check("s4" not in blind and "s1" not in blind,
+              f"the drop models without s1 and without s4 see X, Y, Z (blind: {blind})")
+
+        s = cell.position((3, -2, 1.5, 0, 0, 0), kill=("s4", "dead"))
+        true_error_ok(s["program"], "s4 killed mid-positioning")
+        killed_at = next(x["fault_since_ipoc"] for x in s["sensors"] if x["name"] == "s4")
+        st = cell.status()
+        switch = history_event(st, "model_switch", variant="the model without s4")
+        check(switch is not None, "mposd switched to the model without s4")
+        if switch:
+            # The tag is gone from the packet at `killed_at` (a dead sensor reads 0: out of
+            # range); acquisition sees it within its 4 ms period and compute at the next packet.
+            # The switch is in the same compute step that first sees the loss.
+            cycles = (switch["ipoc"] - killed_at) / 12
+            check(0 <= cycles <= 2, f"switch {cycles:.0f} cycles after the kill (IPOC "
+                  f"{killed_at} → {switch['ipoc']})")
+
+        s = cell.position((-2, 3, -1, 0, 0, 0), kill=("s1", "nan"))
+        check(s["program"]["state"] == "fault", f"second kill: robot program ended in "
+              f"{s['program']['state']}")
+        st = cell.status()
+        check(st["fault"] == "unobservable" and st.get("fault_dof") == "Y",
+              f"mposd fault {st['fault']} naming {st.get('fault_dof')}")
+        before = cell.cell("status")["correction"]
+        time.sleep(0.5)
+        after = cell.cell("status")["correction"]
+        check(before == after, "zero corrections after the safe stop")
+        cell.cell("fault", "s1", "ok")
+        cell.cell("fault", "s4", "ok")
+        check_robot_side(cell)
+    finally:
+        cell.stop()
+
+
+def observability(bin_dir, tmp, port):
+    cell = Cell(bin_dir, tmp, cycle_ms=12, mode="relative", port=int(port),
+                training_dofs=("X", "Y", "Z", "B"))
+    cell.start()
+    try:
+        out, t = cell.train()
+        check(out.returncode == 3, f"mpos train exits 3 for a poor model (got {out.returncode})")
+        check(not t.get("activated"), "the model with B is not activated")
+        check("B" in t.get("verdict", ""), f"the verdict names B: {t.get('verdict')}")
+        r2 = t.get("r2", {})
+        check(all(r2.get(d, 0) > 0.99 for d in "XYZ"), f"X, Y, Z still above 0.99: {r2}")
+    finally:
+        cell.stop()
+
+
+def main():
+    bin_dir, case, args = sys.argv[1], sys.argv[2], sys.argv[3:]
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            {"accuracy": accuracy, "failure": failure, "observability": observability}[case](
+                bin_dir, tmp, *args)
+        except Exception as e:  # noqa: BLE001 - report and show the logs
+            problems.append(repr(e))
+        if problems:
+            for log in ("mposd.log", "cellsim.log"):
+                path = os.path.join(tmp, log)
+                if os.path.exists(path):
+                    print(f"--- {log} (tail)")
+                    print("".join(open(path).readlines()[-40:]))
+            print(f"{len(problems)} problem(s)")
+            sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
