@@ -74,6 +74,7 @@ add_subdirectory(rt)
 add_subdirectory(rt/stages)
 add_subdirectory(training)
 add_subdirectory(drivers)
+add_subdirectory(telemetry)
 add_subdirectory(apps)
 
 if(MPOS_BUILD_TESTS)

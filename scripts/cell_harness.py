@@ -61,24 +61,26 @@ training:
   speed_mm_s: 10
   speed_deg_s: 1
   directory: {self.tmp}/training
+telemetry: {{domain_id: {100 + self.port % 100}}}
 control: {{socket: {self.mposd_sock}}}
 {self.extra_yaml}"""
 
     def start(self):
         with open(os.path.join(self.tmp, "mposd.yaml"), "w") as f:
             f.write(self.config())
+        # mposd first: a controller starts RSI against a sensor that is up.
+        mposd_log = open(os.path.join(self.tmp, "mposd.log"), "w")
+        self.procs.append(subprocess.Popen(
+            [f"{self.bin}/mposd", "--config", os.path.join(self.tmp, "mposd.yaml")],
+            stdout=mposd_log, stderr=subprocess.STDOUT))
+        self._wait_for(self.mposd_sock)
         cell_log = open(os.path.join(self.tmp, "cellsim.log"), "w")
         self.procs.append(subprocess.Popen(
             [f"{self.bin}/mpos-cellsim", "--address", "127.0.0.1", "--port", str(self.port),
              "--cycle-ms", str(self.cycle_ms), "--mode", self.mode, "--control", self.cell_sock,
              "--seed", str(self.seed), "--csv", os.path.join(self.tmp, "cell.csv")]
             + self.cellsim_args, stdout=cell_log, stderr=subprocess.STDOUT))
-        mposd_log = open(os.path.join(self.tmp, "mposd.log"), "w")
-        self.procs.append(subprocess.Popen(
-            [f"{self.bin}/mposd", "--config", os.path.join(self.tmp, "mposd.yaml")],
-            stdout=mposd_log, stderr=subprocess.STDOUT))
         self._wait_for(self.cell_sock)
-        self._wait_for(self.mposd_sock)
         # mposd must see the robot before a training can start.
         deadline = time.time() + 10
         while not self.status()["robot_connected"]:
@@ -127,10 +129,13 @@ control: {{socket: {self.mposd_sock}}}
         return json.loads(self.mpos("status").stdout)
 
     def train(self, force=False):
+        # Set-up: the robot program moves to the nominal pose (landing within its
+        # repeatability); that pose relative to the part is what later positionings reproduce.
         self.cell("home")
         time.sleep(0.5)
+        self.cell("teach")
         out = self.mpos("train", *(["--force"] if force else []), check=False)
-        training = json.loads(self.mpos("training").stdout)
+        training = self.status()["training"]
         return out, training
 
     def position(self, part, kill=None, kill_after_s=0.3, timeout_s=30):

@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # The main job: sets everything up, solves the shipped example training traces of the simulated
-# Fig. 4 cell and prints the paper-like tables, then runs mposd against a simulated KUKA
-# controller over RSI for 3 s. (The full simulated cell, training and positioning end to end,
-# replaces this once it exists.)
+# Fig. 4 cell and prints the paper-like tables, then runs the simulated cell end to end: mposd
+# trains through RSI, positions new parts, and keeps working when a sensor dies.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
@@ -17,38 +16,6 @@ echo "=== With +-0.5 deg about B added (paper eq. 17): B is flagged ==="
 build/bin/mpos solve --trace training/examples/xyzb.trace.csv
 
 echo
-echo "=== mposd answering a simulated KUKA controller over RSI: 3 s at 4 ms, tracking ==="
-# The signals replay the X, Y, Z trace; the robot side is mpos-robotsim. Until the simulated
-# cell closes the loop (the next issue), the corrections here are open-loop.
-demo=build/demo
-mkdir -p "$demo"
-cat >"$demo/mposd.yaml" <<YAML
-robot: {listen_address: 127.0.0.1, listen_port: 49250, cycle_ms: 4, status_tag: DiO}
-signals:
-  - {name: s1, source: replay}
-  - {name: s2, source: replay}
-  - {name: s3, source: replay}
-  - {name: s4, source: replay}
-replay: {trace: $PWD/training/examples/xyz.trace.csv}
-model: $PWD/build/xyz.model.json
-limits: {max_offset_mm: 50}
-control: {socket: $PWD/$demo/mposd.sock}
-YAML
-build/bin/mposd --config "$demo/mposd.yaml" 2>"$demo/mposd.log" &
-daemon=$!
-trap 'kill "$daemon" 2>/dev/null || true' EXIT
-for _ in $(seq 50); do [ -S "$demo/mposd.sock" ] && break; sleep 0.1; done
-build/bin/mpos track --socket "$demo/mposd.sock"
-build/bin/mpos-robotsim --port 49250 --cycle-ms 4 --seconds 3 --outputs DiO --csv "$demo/answers.csv"
-build/bin/mpos status --socket "$demo/mposd.sock" >"$demo/status.json"
-python3 - "$demo/status.json" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1]))
-c, l = s["counters"], s["latency"]["answer"]
-print(f"mposd: state {s['state']}, {c['answers']} answers, {c['late_answers']} late, "
-      f"{c['lost_packets']} lost; its own answer time p50 {l['p50_ns'] / 1000:.1f} us, "
-      f"p99 {l['p99_ns'] / 1000:.1f} us, max {l['max_ns'] / 1000:.1f} us")
-PY
-build/bin/mpos shutdown --socket "$demo/mposd.sock" >/dev/null
-wait "$daemon"
-echo "every answer: $demo/answers.csv; mposd's log: $demo/mposd.log"
+# The simulated cell end to end: mpos-cellsim is the KUKA controller, the arm and the Fig. 4
+# sensors; mposd trains on it, positions new parts and survives a sensor failure.
+python3 scripts/demo_cell.py build/bin build/demo

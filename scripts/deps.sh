@@ -7,6 +7,8 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev liblapacke-dev
   clang-format clang-tidy clang libclang-rt-14-dev
   libyaml-cpp-dev libpugixml-dev libtinyxml2-dev libboost-dev
+  cyclonedds-dev cyclonedds-tools
+  python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -9,13 +9,15 @@ add_library(mposd_core STATIC
   active_model_builder.cpp
   daemon.cpp
   daemon_models.cpp
+  daemon_telemetry.cpp
   daemon_config.cpp
+  telemetry_bridge.cpp
   training_session.cpp
   yaml_reader.cpp)
 target_include_directories(mposd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mposd_core
   PUBLIC mpos_control mpos_training mpos_hal mpos_rt mpos_rt_stages mpos_rsi_link mpos_udp mpos_replay yaml-cpp
-         nlohmann_json::nlohmann_json
+         nlohmann_json::nlohmann_json mpos_telemetry
   PRIVATE mpos_warnings)
 
 add_executable(mposd main.cpp)

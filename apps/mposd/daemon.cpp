@@ -155,6 +155,7 @@ Daemon::Daemon(config::DaemonConfig cfg) : cfg_(std::move(cfg)) {
     load_model(cfg_.model);
   }
   control_ = std::make_unique<ControlSocket>(cfg_.control.socket, cfg_.control.mode);
+  telemetry_ = std::make_unique<TelemetryBridge>(cfg_.telemetry);
 }
 
 Daemon::~Daemon() {
@@ -229,6 +230,8 @@ std::string Daemon::status_json() {
                    {"silences", c.silences.load()},
                    {"ring_drops", pipeline_->ring_drops()},
                    {"training_drops", pipeline_->training_drops()},
+                   {"telemetry_drops", telemetry_->drops(*pipeline_)},
+                   {"telemetry_cycles", telemetry_->cycles_published()},
                    {"compute_overruns", pipeline_->compute_overruns()},
                    {"acquisition_overruns", pipeline_->acquisition_overruns()}};
   j["latency"] = {{"answer", latency_json(pipeline_->answer_latency())},
@@ -303,6 +306,17 @@ void Daemon::log_events() {
         break;
       case rt::RtEvent::Kind::kFault: {
         const auto code = static_cast<rt::FaultCode>(e.code);
+        telemetry::FaultRecord f;
+        f.t_ns = e.at_ns;
+        f.ipoc = e.value;
+        f.code = e.code;
+        f.detail = e.detail_index;
+        f.text = std::string("fault ") + rt::to_string(code);
+        if (code == rt::FaultCode::kUnobservable) {
+          f.text += ": the remaining signals cannot see " +
+                    std::string(dof_name(static_cast<Dof>(e.detail_index)));
+        }
+        telemetry_->publish(f);
         std::cerr << "mposd: IPOC " << e.value << ": fault " << rt::to_string(code);
         h["event"] = "fault";
         h["fault"] = rt::to_string(code);
@@ -364,6 +378,7 @@ int Daemon::run(const std::atomic<bool>& stop) {
     log_events();
     poll_training();
     poll_signal_mask();
+    publish_telemetry();
   }
   // The robot gets zero corrections (relative) or the held offset (absolute) until it stops.
   pipeline_->request(rt::LoopRequest::kStop);

@@ -17,6 +17,7 @@
 #include "mpos/rsi/udp_rsi_link.hpp"
 #include "mpos/rt/pipeline.hpp"
 #include "mpos/udp/udp_signal_source.hpp"
+#include "telemetry_bridge.hpp"
 #include "training_session.hpp"
 
 namespace mpos::daemon {
@@ -54,6 +55,8 @@ class Daemon {
   // Two or more signals invalid at once: solve J without them from the trace and swap it in.
   void poll_signal_mask();
   nlohmann::json model_json() const;
+  void publish_telemetry();
+  telemetry::StatusRecord status_record();
   std::string variant_name(std::uint32_t variant) const;
 
   config::DaemonConfig cfg_;
@@ -75,6 +78,9 @@ class Daemon {
   std::unique_ptr<TrainingSession> training_;
   std::uint64_t trainings_done_ = 0;
   nlohmann::json training_status_ = {{"state", "none"}};
+  std::unique_ptr<TelemetryBridge> telemetry_;
+  std::array<rt::LatencySnapshot, 3> latency_before_{};  // for statistics per period
+  std::int64_t latency_before_ns_ = 0;
   std::deque<nlohmann::json> history_;  // recent model switches and faults, with their IPOC
   bool shutdown_requested_ = false;
 };

@@ -242,7 +242,7 @@ DaemonConfig load_daemon_config(const std::string& file) {
   const YAML::Node root = load_yaml(file);
   const MapReader top(root, file, "",
                       {"rt", "robot", "acquisition_hz", "signals", "udp_stream", "replay", "model",
-                       "controller", "limits", "positioning", "training", "control"});
+                       "controller", "limits", "positioning", "training", "telemetry", "control"});
   read_rt(top, cfg.rt);
   read_robot(top, cfg.robot);
   top.optional("acquisition_hz", cfg.acquisition_hz, 1.0, 10000.0);
@@ -284,6 +284,20 @@ DaemonConfig load_daemon_config(const std::string& file) {
     r.optional("max_rate_deg_s", cfg.limits.max_rate_deg_s, 1e-4, 100.0);
   }
   read_positioning(top, cfg.positioning);
+  if (top.has("telemetry")) {
+    const MapReader r(top.child("telemetry"), file, "telemetry",
+                      {"enabled", "domain_id", "interface", "dds_config", "cycle_decimation",
+                       "daemon_id", "partition", "status_period_ms"});
+    TelemetrySettings& t = cfg.telemetry;
+    r.optional("enabled", t.enabled);
+    r.optional("domain_id", t.domain_id, 0, 232);  // DDS domain ids that map to UDP ports
+    r.optional("interface", t.interface);
+    r.optional("dds_config", t.dds_config);
+    r.optional("cycle_decimation", t.cycle_decimation, 1, 100000);
+    r.optional("daemon_id", t.daemon_id);
+    r.optional("partition", t.partition);
+    r.optional("status_period_ms", t.status_period_ms, 10, 600000);
+  }
   read_training(top, cfg);
   // The controller's own speed must stay below the step limit, or normal motion would fault.
   const double cycle_s = cfg.robot.cycle_ms / 1000.0;

@@ -111,6 +111,18 @@ struct TrainingConfig {
   std::string directory = "/var/lib/mpos";
 };
 
+// Telemetry over Cyclone DDS (telemetry/README.md): domain, interface, per-cycle decimation.
+struct TelemetrySettings {
+  bool enabled = true;
+  int domain_id = 0;
+  std::string interface = "lo";  // loopback only unless configured otherwise
+  std::string dds_config;        // extra Cyclone DDS XML, applied last
+  int cycle_decimation = 1;      // publish every Nth cycle
+  std::string daemon_id = "mposd";
+  std::string partition;
+  int status_period_ms = 1000;  // status and latency statistics
+};
+
 struct ControlConfig {
   std::string socket = "/run/mpos/mposd.sock";
   int mode = 0660;  // file permissions of the socket
@@ -129,6 +141,7 @@ struct DaemonConfig {
   LimitsConfig limits;
   PositioningConfig positioning;
   TrainingConfig training;
+  TelemetrySettings telemetry;
   ControlConfig control;
 };
 

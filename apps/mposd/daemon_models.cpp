@@ -7,6 +7,7 @@
 
 #include "active_model_builder.hpp"
 #include "daemon.hpp"
+#include "mpos/hal/clock.hpp"
 #include "mpos/training/model_file.hpp"
 
 namespace mpos::daemon {
@@ -180,6 +181,29 @@ void Daemon::finish_training() {
                                       {"lag_s", out.response->lag_s},
                                       {"rms_error", out.response->rms_error}};
     }
+    telemetry::TrainingRecord tr;
+    tr.t_ns = monotonic_ns();
+    for (const Dof d : out.solution.dofs) {
+      tr.dofs.emplace_back(dof_name(d));
+    }
+    tr.signals = out.solution.signals;
+    tr.n = static_cast<std::uint32_t>(out.solution.jacobian.rows());
+    tr.m = static_cast<std::uint32_t>(out.solution.jacobian.cols());
+    for (Eigen::Index i = 0; i < out.solution.jacobian.rows(); ++i) {
+      for (Eigen::Index j = 0; j < out.solution.jacobian.cols(); ++j) {
+        tr.j.push_back(out.solution.jacobian(i, j));
+      }
+    }
+    tr.r2.assign(out.solution.r2.data(), out.solution.r2.data() + out.solution.r2.size());
+    tr.r2_total = out.solution.r2_total;
+    tr.singular_values.assign(
+        out.solution.singular_values.data(),
+        out.solution.singular_values.data() + out.solution.singular_values.size());
+    tr.trace_file = out.trace_path;
+    tr.model_file = out.model_path;
+    tr.accepted = activate_it;
+    tr.warnings = out.solution.warnings;
+    telemetry_->publish(tr);
     std::cerr << "mposd: training done: " << out.trace_path << ", " << out.model_path << ", R² "
               << out.solution.r2_total << (activate_it ? "" : " — not activated: ")
               << (activate_it ? "" : out.verdict) << "\n";
@@ -194,7 +218,8 @@ void Daemon::finish_training() {
 }
 
 void Daemon::poll_signal_mask() {
-  if (!active_ || !model_) {
+  // Without the robot, signals carried in its packets are all stale: nothing to solve for.
+  if (!active_ || !model_ || !pipeline_->link_connected()) {
     return;
   }
   const std::uint64_t mask = pipeline_->last_command().invalid_mask;

@@ -89,6 +89,16 @@ training:                   # `mpos train`: each DOF 0 → −range → +range �
   min_r2: 0.99              # a model with a DOF below this is not activated unless forced (default 0.99)
   directory: /var/lib/mpos  # trace-<time>.csv and model-<time>.json are written here (default /var/lib/mpos)
 
+telemetry:                  # Cyclone DDS (telemetry/README.md); never blocks the RT side
+  enabled: true             # false: no DDS at all (default true)
+  domain_id: 0              # DDS domain (default 0)
+  interface: lo             # the one network interface DDS uses (default lo: loopback only)
+  dds_config: ""            # extra Cyclone DDS XML, applied last (default none)
+  cycle_decimation: 1       # publish every Nth cycle (default 1)
+  daemon_id: mposd          # key of every sample, to tell cells apart (default mposd)
+  partition: ""             # DDS partition (default: the default partition)
+  status_period_ms: 1000    # status and latency statistics, ms (default 1000)
+
 control:
   socket: /run/mpos/mposd.sock  # Unix socket for the mpos CLI (default /run/mpos/mposd.sock)
   mode: "0660"                  # its permissions, octal (default 0660)

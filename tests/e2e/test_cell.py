@@ -155,13 +155,14 @@ def main():
             {"accuracy": accuracy, "failure": failure, "observability": observability}[case](
                 bin_dir, tmp, *args)
         except Exception as e:  # noqa: BLE001 - report and show the logs
+            print(f"FAIL {e!r}")
             problems.append(repr(e))
         if problems:
             for log in ("mposd.log", "cellsim.log"):
                 path = os.path.join(tmp, log)
                 if os.path.exists(path):
                     print(f"--- {log} (tail)")
-                    print("".join(open(path).readlines()[-40:]))
+                    print("".join(open(path).readlines()[-60:]))
             print(f"{len(problems)} problem(s)")
             sys.exit(1)
 

@@ -64,6 +64,7 @@ replay: {trace: $tmp/still.trace.csv, loop: false}
 model: $tmp/model.json
 controller: {kind: proportional, kp: 0.2}
 limits: {max_offset_mm: 50}
+telemetry: {domain_id: $((port % 100 + 100))}
 control: {socket: $tmp/mposd.sock}
 YAML
 

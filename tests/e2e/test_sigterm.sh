@@ -19,6 +19,7 @@ signals:
 replay: {trace: $src/training/examples/xyz.trace.csv}
 model: $tmp/model.json
 limits: {max_offset_mm: 50}
+telemetry: {domain_id: $((port % 100 + 100))}
 control: {socket: $tmp/mposd.sock}
 YAML
 "$bin/mposd" --config "$tmp/mposd.yaml" 2>"$tmp/mposd.log" &

@@ -63,12 +63,19 @@ ModelVariantSolution solve_variant(const Trace& trace, const std::vector<std::st
     v.reason = e.what();
     return v;
   }
+  // The blindest DOF is named: the one with the lowest R² (a DOF seen only through a signal
+  // that also moves with the lost one may fall just below the minimum too).
+  const DofFigures* worst = nullptr;
   for (const DofFigures& f : s.dof_figures) {
-    if (f.poorly_observable || !(f.r2 >= options.min_r2)) {
-      v.blind_dof = f.dof;
-      v.reason = f.reason.empty() ? "R² below the minimum" : f.reason;
-      return v;
+    if ((f.poorly_observable || !(f.r2 >= options.min_r2)) &&
+        (worst == nullptr || !(f.r2 >= worst->r2))) {
+      worst = &f;
     }
+  }
+  if (worst != nullptr) {
+    v.blind_dof = worst->dof;
+    v.reason = worst->reason.empty() ? "R² below the minimum" : worst->reason;
+    return v;
   }
   v.observable = true;
   for (std::size_t i = 0; i < kept.size(); ++i) {

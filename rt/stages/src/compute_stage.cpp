@@ -77,6 +77,7 @@ void ComputeStage::start(LoopRequest kind, const TrainingPlan& plan, std::int64_
   held_count_ = 0;
   held_sum_.setZero();
   mask_wait_since_ns_ = -1;
+  awaiting_signals_ = true;
   controller_.reset();
   if (kind == LoopRequest::kTrain) {
     plan_ = plan;
@@ -253,10 +254,14 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
 
   // Δs over the model's signals; rows of invalid signals and unused rows of J are zero, so the
   // fixed 64 x 6 product is exact.
-  SignalVector ds = SignalVector::Zero();
+  SignalVector& ds = cmd_.delta_s;
+  ds.setZero();
   cmd_.invalid_mask = 0;
+  cmd_.made_ns = now_ns;
+  cmd_.signals = model.signals;
   for (std::uint32_t i = 0; i < model.signals; ++i) {
     const std::size_t f = model.frame_index[i];
+    cmd_.signal_state[i] = f < frame.count ? frame.state[f] : SignalState::kSourceError;
     if (f >= frame.count || !frame.valid(f)) {
       cmd_.invalid_mask |= std::uint64_t{1} << i;
       continue;
@@ -295,6 +300,18 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
   if (model.version == 0) {
     fault(FaultCode::kNoModel, 0);
     return cmd_;
+  }
+  if (awaiting_signals_) {
+    // A motion that has just begun waits for its signals: after RSI was off (the robot program
+    // moved the arm), signals carried in the robot's packets are stale until a few packets
+    // have come again. Losing a signal later is a failure; not having it yet is not.
+    if (cmd_.invalid_mask == 0) {
+      awaiting_signals_ = false;
+    } else if (seconds(now_ns - started_ns_) <= p.mask_wait_s) {
+      return cmd_;
+    } else {
+      awaiting_signals_ = false;
+    }
   }
   if (blind) {
     fault(FaultCode::kUnobservable, static_cast<std::size_t>(blind_dof));

@@ -56,6 +56,7 @@ Pipeline::Pipeline(const PipelineConfig& config, RobotLink& link, AcquisitionSta
       to_acquisition_(config.ring_capacity),
       requests_(64),
       training_(config.training_ring_capacity),
+      cycles_(config.cycle_ring_capacity),
       events_(1024),
       compute_events_(1024),
       model_(ActiveModel{}),
@@ -150,6 +151,11 @@ void Pipeline::rsi_loop() noexcept {
           event(RtEvent::Kind::kSendFailed, in.ipoc, link_.last_problem());
         }
         answer_latency_.record(took);
+        cycle_.received_ns = in.received_ns;
+        cycle_.answered_ns = in.received_ns + took;
+        cycle_.correction_sent = out.correction;
+        cycle_.command = latest;
+        cycles_.try_push(cycle_);  // full: dropped and counted; telemetry never holds us up
         if (took > config_.rsi.cycle_ns) {
           counters_.late.fetch_add(1, std::memory_order_relaxed);
         }

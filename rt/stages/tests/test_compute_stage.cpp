@@ -139,14 +139,33 @@ TEST(ComputeStage, ALostSignalWithoutADropModelStopsAndNamesTheBlindDof) {
   c.request(LoopRequest::kTrack);
   ActiveModel m = xyz_model();
   m.without[1].blind_dof = Dof::Y;  // as solved: without signal 1 nothing sees Y
+  step_at(c, m, frame(10.0, 20.0, 30.0), 0);
   SignalFrame f = frame(10.0, 20.0, 30.0);
   f.state[1] = SignalState::kTimeout;
-  const auto& cmd = step_at(c, m, f, 0);
+  const auto& cmd = step_at(c, m, f, 12 * kMs);
   EXPECT_EQ(cmd.state, LoopState::kFault);
   EXPECT_EQ(cmd.fault, FaultCode::kUnobservable);
   EXPECT_EQ(cmd.fault_detail, static_cast<std::uint8_t>(Dof::Y));
   EXPECT_EQ(cmd.invalid_mask, 0b010U);
   EXPECT_EQ(cmd.offset, PoseVector::Zero());
+}
+
+TEST(ComputeStage, AMotionWaitsForItsSignalsAtTheStartThenFaults) {
+  ComputeStage c;
+  ActiveModel m = xyz_model();
+  m.params.mask_wait_s = 0.1;
+  c.request(LoopRequest::kPosition);
+  SignalFrame stale = frame(10.5, 20.0, 30.0);
+  stale.state[0] = SignalState::kTimeout;  // RSI was off: the robot's tags are old
+  EXPECT_EQ(step_at(c, m, stale, 0).state, LoopState::kPositioning);
+  EXPECT_EQ(step_at(c, m, stale, 96 * kMs).state, LoopState::kPositioning);
+  EXPECT_EQ(c.last().offset, PoseVector::Zero());
+  EXPECT_EQ(step_at(c, m, stale, 120 * kMs).fault, FaultCode::kUnobservable);
+  c.request(LoopRequest::kPosition);
+  step_at(c, m, stale, 200 * kMs);
+  const auto& cmd = step_at(c, m, frame(10.5, 20.0, 30.0), 212 * kMs);  // the tags came back
+  EXPECT_EQ(cmd.state, LoopState::kPositioning);
+  EXPECT_NE(cmd.offset, PoseVector::Zero());
 }
 
 // Four signals for X: 0 and 3 both see it; losing 3 switches to the J solved without it.
@@ -194,10 +213,11 @@ TEST(ComputeStage, TwoLostSignalsHoldUntilTheirMaskIsSolvedThenGoOn) {
   ActiveModel m = redundant_model();
   m.params.mask_wait_s = 0.5;
   c.request(LoopRequest::kTrack);
+  step_at(c, m, frame4(10.0, 40.0), 0);
   SignalFrame f = frame4(10.2, std::nan(""));
   f.state[3] = SignalState::kNotFinite;
   f.state[2] = SignalState::kTimeout;
-  const auto& held = step_at(c, m, f, 0);
+  const auto& held = step_at(c, m, f, 12 * kMs);
   EXPECT_EQ(held.state, LoopState::kTracking);
   EXPECT_EQ(held.model_variant, kNoModelVariant);
   EXPECT_EQ(held.offset, PoseVector::Zero());
@@ -215,11 +235,12 @@ TEST(ComputeStage, AnUnsolvedMaskFaultsAfterTheWait) {
   ActiveModel m = redundant_model();
   m.params.mask_wait_s = 0.05;
   c.request(LoopRequest::kTrack);
+  step_at(c, m, frame4(10.0, 40.0), 0);
   SignalFrame f = frame4(10.2, 40.0);
   f.state[3] = SignalState::kTimeout;
   f.state[2] = SignalState::kTimeout;
-  step_at(c, m, f, 0);
-  const auto& cmd = step_at(c, m, f, 60 * kMs);
+  step_at(c, m, f, 12 * kMs);
+  const auto& cmd = step_at(c, m, f, 72 * kMs);
   EXPECT_EQ(cmd.fault, FaultCode::kSignalInvalid);
   EXPECT_EQ(cmd.fault_detail, 2);  // the first lost signal, as a frame index
 }

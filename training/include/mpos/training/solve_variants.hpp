@@ -17,7 +17,7 @@ namespace mpos {
 struct ModelVariantSolution {
   std::vector<std::string> dropped;
   bool observable = false;
-  Dof blind_dof = Dof::X;  // when not observable: the first DOF the rest cannot see
+  Dof blind_dof = Dof::X;  // when not observable: the DOF the rest sees least (lowest R²)
   std::string reason;      // when not observable
   // n x m in the order of `signals` passed in; the rows of dropped signals are zero.
   Eigen::MatrixXd jacobian;

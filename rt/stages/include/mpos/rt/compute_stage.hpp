@@ -95,6 +95,7 @@ class ComputeStage {
   ControlRequest pending_request_;
   std::int64_t started_ns_ = 0;
   std::int64_t mask_wait_since_ns_ = -1;  // waiting for the non-RT side to solve a mask
+  bool awaiting_signals_ = false;         // a motion began and has not seen all signals yet
 
   TrainingPlan plan_;
   PoseVector training_base_ = PoseVector::Zero();

@@ -6,7 +6,10 @@
 
 #include <cstdint>
 
+#include <array>
+
 #include "mpos/hal/pose.hpp"
+#include "mpos/hal/signal_frame.hpp"
 
 namespace mpos::rt {
 
@@ -49,6 +52,19 @@ struct CorrectionCommand {
   std::uint64_t ipoc = 0;             // of the newest robot packet when this was computed
   std::uint64_t trainings_done = 0;   // completed training motions since start
   std::uint32_t training_cycles = 0;  // cycles of the current or last training
+  std::int64_t made_ns = 0;           // CLOCK_MONOTONIC when the compute stage made it
+  // Δs of the model's signals (row order of J) and their states, for telemetry.
+  std::uint32_t signals = 0;
+  SignalVector delta_s = SignalVector::Zero();
+  std::array<SignalState, kMaxSignals> signal_state{};
+};
+
+// One answered packet, for telemetry: what came, when the answer left, what it carried.
+struct CycleSample {
+  std::int64_t received_ns = 0;
+  std::int64_t answered_ns = 0;
+  PoseVector correction_sent = PoseVector::Zero();  // RKorr as sent (mode-dependent)
+  CorrectionCommand command;                        // the command the answer was made from
 };
 
 }  // namespace mpos::rt

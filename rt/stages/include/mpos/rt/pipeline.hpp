@@ -41,6 +41,7 @@ struct PipelineConfig {
   RsiParams rsi;
   std::size_t ring_capacity = 256;
   std::size_t training_ring_capacity = 8192;  // rows of trace in flight to the non-RT side
+  std::size_t cycle_ring_capacity = 4096;     // answered packets in flight to telemetry
   // Index among the robot's input tags of the robot program's request flag (−1: none): a rising
   // edge starts positioning, a falling edge stops (the hand-back).
   int request_tag = -1;
@@ -127,6 +128,9 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   // Rows of the training trace, in cycle order; a full ring drops rows (see training_drops()).
   bool pop_training_sample(TrainingSample& s) noexcept { return training_.try_pop(s); }
   std::uint64_t training_drops() const noexcept { return training_.dropped(); }
+  // Every answered packet, for telemetry; a full ring drops (see cycle_drops()).
+  bool pop_cycle(CycleSample& s) noexcept { return cycles_.try_pop(s); }
+  std::uint64_t cycle_drops() const noexcept { return cycles_.dropped(); }
   // Events of the RSI thread, then of the compute thread (each ring is in order).
   bool pop_event(RtEvent& e) noexcept { return events_.try_pop(e) || compute_events_.try_pop(e); }
 
@@ -165,6 +169,7 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   SpscRing<RobotInput> to_acquisition_;           // RSI → acquisition (input tags)
   SpscRing<ControlRequest> requests_;             // non-RT → compute
   SpscRing<TrainingSample> training_;             // compute → non-RT (the training trace)
+  SpscRing<CycleSample> cycles_;                  // RSI → non-RT (telemetry)
   SpscRing<RtEvent> events_;                      // RSI → non-RT
   SpscRing<RtEvent> compute_events_;              // compute → non-RT
   TripleBuffer<ActiveModel> model_;               // non-RT → compute
@@ -182,6 +187,7 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   std::atomic<std::uint64_t> commands_made_{0};  // compute → RSI: for the overrun count
   bool running_ = false;
   bool forward_inputs_ = false;
+  CycleSample cycle_;  // the RSI thread's scratch (too big for its stack frame each packet)
   RtThread rsi_thread_;
   RtThread compute_thread_;
   RtThread acquisition_thread_;

@@ -1,0 +1,30 @@
+# `mpos-cellsim`: a long-running simulated robot cell — the KUKA controller's side of RSI, the arm
+# and the paper's Fig. 4 sensors (drivers/sim) — controlled through a Unix socket.
+add_library(mpos_cellsim_core STATIC
+  cell_loop.cpp
+  commands.cpp
+  control_server.cpp
+  csv_log.cpp
+  rob_packet.cpp
+  stamped_receive.cpp
+  status_json.cpp)
+target_include_directories(mpos_cellsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mpos_cellsim_core
+  PUBLIC mpos_sim mpos_rsi mpos_net mpos_udp mpos_hal nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE mpos_warnings)
+
+add_executable(mpos-cellsim main.cpp)
+target_link_libraries(mpos-cellsim PRIVATE mpos_cellsim_core CLI11::CLI11 mpos_warnings)
+
+if(MPOS_BUILD_TESTS)
+  # The pieces on their own, and the built binary against a fake mposd over loopback
+  # (UDP ports 49400-49409; 49400-49419 are reserved for it).
+  mpos_add_gtest(cellsim_tests
+    tests/test_rob_packet.cpp
+    tests/test_commands.cpp
+    tests/test_cellsim_process.cpp
+    LIBS mpos_cellsim_core)
+  target_compile_definitions(cellsim_tests PRIVATE
+    MPOS_CELLSIM_BIN="$<TARGET_FILE:mpos-cellsim>")
+  add_dependencies(cellsim_tests mpos-cellsim)
+endif()

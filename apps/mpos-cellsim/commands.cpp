@@ -1,0 +1,167 @@
+#include "commands.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+namespace mpos::cellsim {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
+
+double number(const std::string& word, const char* what) {
+  double v = 0.0;
+  const char* first = word.data();
+  const char* last = word.data() + word.size();
+  if (first != last && *first == '+') {
+    ++first;
+  }
+  const auto r = std::from_chars(first, last, v);
+  if (r.ec != std::errc{} || r.ptr != last || !std::isfinite(v)) {
+    fail(std::string(what) + ": '" + word + "' is not a number");
+  }
+  return v;
+}
+
+int count(const std::string& word, const char* what, int lo, int hi) {
+  int v = 0;
+  const auto r = std::from_chars(word.data(), word.data() + word.size(), v);
+  if (r.ec != std::errc{} || r.ptr != word.data() + word.size() || v < lo || v > hi) {
+    fail(std::string(what) + ": '" + word + "' is not a whole number in " + std::to_string(lo) +
+         ".." + std::to_string(hi));
+  }
+  return v;
+}
+
+double timeout(const std::vector<std::string>& w, std::size_t at, double fallback,
+               const char* what) {
+  if (w.size() <= at) {
+    return fallback;
+  }
+  if (w.size() > at + 1) {
+    fail(std::string(what) + ": too many words");
+  }
+  const double t = number(w[at], what);
+  if (t <= 0.0 || t > 86400.0) {
+    fail(std::string(what) + ": the timeout must be within (0, 86400] s");
+  }
+  return t;
+}
+
+void expect_words(const std::vector<std::string>& w, std::size_t n, const char* usage) {
+  if (w.size() != n) {
+    fail(std::string("usage: ") + usage);
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> split_words(std::string_view line) {
+  std::vector<std::string> words;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() &&
+           (line[i] == ' ' || line[i] == '\t' || line[i] == '\r' || line[i] == '\n')) {
+      ++i;
+    }
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r' &&
+           line[i] != '\n') {
+      ++i;
+    }
+    if (i > start) {
+      words.emplace_back(line.substr(start, i - start));
+    }
+  }
+  return words;
+}
+
+Command parse_command(std::string_view line, std::span<const std::string> sensor_names) {
+  const std::vector<std::string> w = split_words(line);
+  if (w.empty()) {
+    fail("empty request (try: status)");
+  }
+  Command c;
+  const std::string& verb = w[0];
+  if (verb == "status") {
+    expect_words(w, 1, "status");
+    c.kind = CommandKind::kStatus;
+  } else if (verb == "part") {
+    expect_words(w, 7, "part DX DY DZ DA DB DC (mm, deg)");
+    c.kind = CommandKind::kPart;
+    for (std::size_t d = 0; d < 6; ++d) {
+      const double v = number(w[d + 1], "part");
+      const double limit = d < 3 ? 100.0 : 45.0;
+      if (std::abs(v) > limit) {
+        fail(std::string("part: ") +
+             (d < 3 ? "a translation beyond ±100 mm" : "a rotation beyond ±45 deg") + " ('" +
+             w[d + 1] + "')");
+      }
+      c.part[static_cast<Eigen::Index>(d)] = v;
+    }
+  } else if (verb == "fault") {
+    expect_words(w, 3, "fault SENSOR dead|freeze|nan|ok");
+    c.kind = CommandKind::kFault;
+    bool found = false;
+    std::string have;
+    for (std::size_t i = 0; i < sensor_names.size(); ++i) {
+      have += (i == 0 ? "" : ", ") + sensor_names[i];
+      if (sensor_names[i] == w[1]) {
+        c.sensor = i;
+        found = true;
+      }
+    }
+    if (!found) {
+      fail("fault: unknown sensor '" + w[1] + "' (have " + have + ")");
+    }
+    if (w[2] == "dead") {
+      c.fault = sim::SensorFault::kDead;
+    } else if (w[2] == "freeze") {
+      c.fault = sim::SensorFault::kFrozen;
+    } else if (w[2] == "nan") {
+      c.fault = sim::SensorFault::kNaN;
+    } else if (w[2] == "ok") {
+      c.fault = sim::SensorFault::kNone;
+    } else {
+      fail("fault: '" + w[2] + "' is not one of dead, freeze, nan, ok");
+    }
+  } else if (verb == "net") {
+    if (w.size() >= 2 && w[1] == "lose") {
+      expect_words(w, 3, "net lose N");
+      c.kind = CommandKind::kNetLose;
+      c.count = count(w[2], "net lose", 1, 1'000'000);
+    } else if (w.size() >= 2 && w[1] == "delay") {
+      expect_words(w, 4, "net delay MS N");
+      c.kind = CommandKind::kNetDelay;
+      c.delay_ms = count(w[2], "net delay", 1, 5000);
+      c.count = count(w[3], "net delay", 1, 1'000'000);
+    } else {
+      fail("usage: net lose N | net delay MS N");
+    }
+  } else if (verb == "home") {
+    expect_words(w, 1, "home");
+    c.kind = CommandKind::kHome;
+  } else if (verb == "teach") {
+    expect_words(w, 1, "teach");
+    c.kind = CommandKind::kTeach;
+  } else if (verb == "program") {
+    if (w.size() < 2 || w[1] != "position") {
+      fail("usage: program position [TIMEOUT_S]");
+    }
+    c.kind = CommandKind::kProgramPosition;
+    c.timeout_s = timeout(w, 2, kDefaultProgramTimeoutS, "program position");
+  } else if (verb == "wait") {
+    c.kind = CommandKind::kWait;
+    c.timeout_s = timeout(w, 1, kDefaultWaitTimeoutS, "wait");
+  } else if (verb == "quit") {
+    expect_words(w, 1, "quit");
+    c.kind = CommandKind::kQuit;
+  } else {
+    fail("unknown request '" + verb +
+         "' (status, part, fault, net lose, net delay, home, teach, program position, wait, quit)");
+  }
+  return c;
+}
+
+}  // namespace mpos::cellsim

@@ -1,0 +1,52 @@
+#pragma once
+// The cell simulator's control requests, one text line each (see main.cpp's help):
+//   status | part DX DY DZ DA DB DC | fault SENSOR dead|freeze|nan|ok | net lose N |
+//   net delay MS N | home | teach | program position [TIMEOUT_S] | wait [TIMEOUT_S] | quit
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mpos/hal/pose.hpp"
+#include "mpos/sim/simulated_cell.hpp"
+
+namespace mpos::cellsim {
+
+enum class CommandKind {
+  kStatus,
+  kPart,
+  kFault,
+  kNetLose,
+  kNetDelay,
+  kHome,
+  kTeach,
+  kProgramPosition,
+  kWait,
+  kQuit,
+};
+
+inline constexpr double kDefaultProgramTimeoutS = 30.0;
+inline constexpr double kDefaultWaitTimeoutS = 60.0;
+
+struct Command {
+  CommandKind kind = CommandKind::kStatus;
+  PoseVector part = PoseVector::Zero();  // kPart: mm, deg
+  std::size_t sensor = 0;                // kFault: index into the sensor names
+  sim::SensorFault fault = sim::SensorFault::kNone;
+  int count = 0;          // kNetLose, kNetDelay: packets
+  int delay_ms = 0;       // kNetDelay
+  double timeout_s = 0;   // kProgramPosition, kWait
+  std::uint64_t seq = 0;  // set when queued for the cycle thread
+};
+
+// Whitespace-separated words.
+std::vector<std::string> split_words(std::string_view line);
+
+// Parses one request. Throws std::invalid_argument with a message meant for the client, e.g.
+// "fault: unknown sensor 's9' (have s1, s2, s3, s4)".
+Command parse_command(std::string_view line, std::span<const std::string> sensor_names);
+
+}  // namespace mpos::cellsim

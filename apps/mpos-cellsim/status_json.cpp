@@ -1,0 +1,109 @@
+#include "status_json.hpp"
+
+#include <cmath>
+
+namespace mpos::cellsim {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json number(double v) { return std::isfinite(v) ? Json(v) : nullptr; }
+
+Json pose(const PoseVector& p) {
+  Json j = Json::object();
+  for (std::size_t d = 0; d < kMaxDofs; ++d) {
+    j[std::string(kDofNames[d])] = number(p[static_cast<Eigen::Index>(d)]);
+  }
+  return j;
+}
+
+Json micros(std::int64_t ns) {
+  return ns < 0 ? Json(nullptr) : Json(static_cast<double>(ns) / 1000.0);
+}
+
+double max_translation(const PoseVector& p) { return p.head<3>().cwiseAbs().maxCoeff(); }
+
+}  // namespace
+
+nlohmann::ordered_json status_json(const Snapshot& s, const std::vector<std::string>& sensor_names,
+                                   const CellSimConfig& config) {
+  Json j;
+  j["ipoc"] = s.ipoc;
+  j["cycles"] = s.cycles;
+  j["t"] = s.t;
+  j["cycle_ms"] = config.cycle_ms;
+  j["mode"] = config.relative ? "relative" : "absolute";
+  j["holdon"] = config.holdon;
+  j["sensors_via"] = config.sensors == SensorTransport::kRsi ? "rsi" : "udp";
+  j["session"] = s.session;
+  j["rsi"] = s.sending ? "on" : (s.stopped ? "stopped" : "paused");
+  j["pause_left"] = s.pause_left;
+  j["stopped"] = s.stopped;
+  j["why"] = s.why;
+  j["delay"] = s.delay;
+  j["reported_pose"] = pose(s.reported);
+  j["program_pose"] = pose(s.program);
+  j["tool_pose"] = pose(s.tool);
+  j["target_pose"] = pose(s.target);
+  j["part_offset"] = pose(s.part_offset);
+  j["true_error"] = pose(s.true_error);
+  j["true_error_max_mm"] = max_translation(s.true_error);
+  j["correction"] = pose(s.correction);
+  j["max_step"] = pose(s.max_step);
+  j["max_total"] = pose(s.max_total);
+  Json sensors = Json::array();
+  for (std::size_t i = 0; i < s.sensor_count && i < sensor_names.size(); ++i) {
+    sensors.push_back({{"name", sensor_names[i]},
+                       {"value", number(s.sensor_values[i])},
+                       {"fault", std::string(sim::to_string(s.faults[i]))},
+                       {"fault_since_ipoc",
+                        s.fault_since_ipoc[i] == 0 ? Json(nullptr) : Json(s.fault_since_ipoc[i])}});
+  }
+  j["sensors"] = sensors;
+  const auto flag = [&s](double v) { return s.flags.received ? number(v) : Json(nullptr); };
+  j["flags"] = {{"request", s.request},
+                {"status", flag(s.flags.status)},
+                {"done", flag(s.flags.done)},
+                {"fault", flag(s.flags.fault)}};
+  const Counters& c = s.counters;
+  j["counters"] = {{"packets", c.packets},
+                   {"answers", c.answers},
+                   {"late", c.late},
+                   {"consecutive_late", c.consecutive_late},
+                   {"missing", c.missing},
+                   {"late_arrived", c.late_arrived},
+                   {"wrong_ipoc", c.wrong_ipoc},
+                   {"duplicate", c.duplicate},
+                   {"wrong_type", c.wrong_type},
+                   {"malformed", c.malformed},
+                   {"lost", c.lost},
+                   {"delayed", c.delayed},
+                   {"udp_datagrams", c.udp_datagrams},
+                   {"overruns", c.overruns},
+                   {"send_errors", c.send_errors}};
+  j["latency_us"] = {{"last", micros(s.last_latency_ns)}, {"max", micros(s.max_latency_ns)}};
+  j["net"] = {{"lose_left", s.lose_left}, {"delay_left", s.delay_left}, {"delay_ms", s.delay_ms}};
+  const ProgramInfo& p = s.program_info;
+  Json program = {{"state", std::string(to_string(p.state))},
+                  {"reason", p.reason},
+                  {"timeout_s", p.timeout_s},
+                  {"started_ipoc", p.started_ipoc == 0 ? Json(nullptr) : Json(p.started_ipoc)}};
+  if (p.finished) {
+    program["finished_ipoc"] = p.finished_ipoc;
+    program["cycles"] = p.cycles;
+    program["seconds"] = p.seconds;
+    program["true_error"] = pose(p.true_error);
+    program["true_error_max_mm"] = max_translation(p.true_error);
+  } else {
+    program["finished_ipoc"] = nullptr;
+    program["cycles"] = nullptr;
+    program["seconds"] = nullptr;
+    program["true_error"] = nullptr;
+    program["true_error_max_mm"] = nullptr;
+  }
+  j["program"] = program;
+  return j;
+}
+
+}  // namespace mpos::cellsim

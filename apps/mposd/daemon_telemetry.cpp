@@ -1,0 +1,100 @@
+// What mposd publishes besides the per-cycle samples: the status and the latency statistics of
+// each period, built on the main loop (the only reader of the RT side's views).
+
+#include <bit>
+
+#include "daemon.hpp"
+#include "mpos/hal/clock.hpp"
+
+namespace mpos::daemon {
+
+namespace {
+
+// The statistics of one period: today's histogram minus the one at the period's start.
+telemetry::LatencySeries period_series(const char* name, const rt::LatencySnapshot& now,
+                                       const rt::LatencySnapshot& before) {
+  rt::LatencySnapshot d;
+  std::size_t highest = 0;
+  for (std::size_t b = 0; b < d.buckets.size(); ++b) {
+    d.buckets[b] = now.buckets[b] - before.buckets[b];
+    d.count += d.buckets[b];
+    if (d.buckets[b] != 0) {
+      highest = b;
+    }
+  }
+  telemetry::LatencySeries s;
+  s.name = name;
+  s.count = d.count;
+  if (d.count != 0) {
+    s.p50_ns = d.p50();
+    s.p99_ns = d.p99();
+    // The exact maximum is kept only since start; within a period its bucket bounds it.
+    s.max_ns = std::min(now.max_ns, rt::latency_bucket_upper(highest));
+  }
+  return s;
+}
+
+}  // namespace
+
+telemetry::StatusRecord Daemon::status_record() {
+  const rt::LinkCounters& c = pipeline_->link_counters();
+  const rt::CorrectionCommand cmd = pipeline_->last_command();
+  const SignalFrame frame = pipeline_->last_frame();
+  telemetry::StatusRecord s;
+  s.t_ns = monotonic_ns();
+  s.state = static_cast<std::uint8_t>(cmd.state);
+  s.state_name = rt::to_string(cmd.state);
+  s.fault = static_cast<std::uint8_t>(cmd.fault);
+  s.fault_detail = cmd.fault_detail;
+  s.fault_text = rt::to_string(cmd.fault);
+  s.model_id = model_path_;
+  s.model_version = static_cast<std::uint32_t>(model_version_);
+  if (active_) {
+    for (std::uint32_t i = 0; i < active_->signals; ++i) {
+      s.signal_mask |= std::uint64_t{1} << active_->frame_index[i];
+    }
+  }
+  for (std::size_t i = 0; i < cfg_.signals.size(); ++i) {
+    s.signals.push_back({cfg_.signals[i].name, frame.values[static_cast<Eigen::Index>(i)],
+                         static_cast<std::uint8_t>(frame.state[i])});
+  }
+  telemetry::StatusCounters& k = s.counters;
+  k.packets = c.packets.load();
+  k.answers = c.answers.load();
+  k.late = c.late.load();
+  k.lost = c.lost.load();
+  k.foreign = c.foreign.load();
+  k.malformed = c.malformed.load();
+  k.send_errors = c.send_errors.load();
+  k.restarts = c.restarts.load();
+  k.silences = c.silences.load();
+  k.ring_drops = pipeline_->ring_drops();
+  k.compute_overruns = pipeline_->compute_overruns();
+  k.acquisition_overruns = pipeline_->acquisition_overruns();
+  k.telemetry_drops = telemetry_->drops(*pipeline_);
+  s.robot_connected = pipeline_->link_connected();
+  return s;
+}
+
+void Daemon::publish_telemetry() {
+  telemetry_->drain_cycles(*pipeline_);
+  const std::int64_t now = monotonic_ns();
+  if (!telemetry_->status_due(now)) {
+    return;
+  }
+  telemetry_->publish(status_record());
+  const std::array<rt::LatencySnapshot, 3> snaps = {
+      pipeline_->answer_latency(), pipeline_->compute_latency(), pipeline_->acquisition_jitter()};
+  telemetry::LatencyRecord l;
+  l.t_ns = now;
+  l.period_ns = latency_before_ns_ == 0 ? 0 : now - latency_before_ns_;
+  const char* names[] = {"answer", "compute", "acquisition_jitter"};
+  for (std::size_t i = 0; i < snaps.size(); ++i) {
+    l.series.push_back(period_series(names[i], snaps[i], latency_before_[i]));
+  }
+  telemetry_->publish(l);
+  latency_before_ = snaps;
+  latency_before_ns_ = now;
+}
+
+}  // namespace mpos::daemon

@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""The main job's simulated cell, end to end: mposd against mpos-cellsim over loopback.
+
+Trains on the paper's Fig. 4 cell, positions new parts through the robot program's RSI tags,
+kills sensors in the middle of a positioning, and prints a summary table.
+Usage: demo_cell.py BIN_DIR OUT_DIR
+"""
+import json
+import os
+import shutil
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(__file__))
+from cell_harness import Cell  # noqa: E402
+
+rows = []
+
+
+def line(title):
+    print(f"\n=== {title} ===", flush=True)
+
+
+def show_position(label, program):
+    e = program["true_error"]
+    worst = max(abs(e[d]) for d in "XYZ")
+    print(f"{label}: {program['state']} after {program['cycles']} cycles "
+          f"({program['seconds']:.3f} s); true error X {e['X']:+.4f}  Y {e['Y']:+.4f}  "
+          f"Z {e['Z']:+.4f} mm  A {e['A']:+.4f} deg", flush=True)
+    rows.append((label, program["state"], program["cycles"], program["seconds"], worst))
+
+
+def main():
+    bin_dir, out = sys.argv[1], sys.argv[2]
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    started = time.time()
+
+    line("Training X, Y, Z and A (rotation about Z) through RSI at 12 ms (paper 4.2)")
+    tmp = os.path.join(out, "xyza")
+    os.makedirs(tmp)
+    cell = Cell(bin_dir, tmp, cycle_ms=12, port=49260)
+    cell.start()
+    try:
+        result, t = cell.train()
+        print(result.stdout, end="")
+        if t.get("state") != "done":
+            raise SystemExit(f"training failed: {t}")
+        for part in [(3.0, -2.0, 1.5, 0.3, 0, 0), (-4.5, 3.5, -2.0, -0.5, 0, 0)]:
+            line(f"A new part, off by {part[:3]} mm and {part[3]} deg: positioning")
+            show_position(f"part {part[:4]}", cell.position(part)["program"])
+        c = cell.cell("status")["counters"]
+        print(f"robot side: {c['packets']} packets, {c['late']} late answers, "
+              f"largest step {cell.cell('status')['max_step']}")
+    finally:
+        cell.stop()
+
+    line("Sensor failure: X, Y, Z from four signals (one spare), 4 ms, absolute mode")
+    tmp = os.path.join(out, "xyz")
+    os.makedirs(tmp)
+    cell = Cell(bin_dir, tmp, cycle_ms=4, mode="absolute", port=49261,
+                training_dofs=("X", "Y", "Z"))
+    cell.start()
+    try:
+        result, t = cell.train()
+        print(f"trained: R² {t.get('r2')} (total {t.get('r2_total', 0):.5f})")
+        show_position("part (2, -1, 1)", cell.position((2, -1, 1, 0, 0, 0))["program"])
+        s = cell.position((-3, 2, 2.5, 0, 0, 0), kill=("s4", "dead"))
+        show_position("s4 dies mid-positioning", s["program"])
+        switch = [h for h in cell.status()["history"] if h.get("event") == "model_switch"]
+        killed = next(x["fault_since_ipoc"] for x in s["sensors"] if x["name"] == "s4")
+        if switch:
+            print(f"s4 died at IPOC {killed}; mposd switched to '{switch[0]['variant']}' at IPOC "
+                  f"{switch[0]['ipoc']} ({(switch[0]['ipoc'] - killed) // 4} cycles later)")
+        s = cell.position((1, 1, -1, 0, 0, 0), kill=("s1", "nan"))
+        st = cell.status()
+        print(f"s1 lost too: the robot program ended in '{s['program']['state']}'; mposd: fault "
+              f"{st['fault']} — the remaining signals cannot see {st.get('fault_dof')}; "
+              f"corrections held")
+        rows.append(("s1 lost too (Y blind)", s["program"]["state"], s["program"]["cycles"],
+                     s["program"]["seconds"], float("nan")))
+    finally:
+        cell.stop()
+
+    line("Summary")
+    print(f"{'run':34} {'result':8} {'cycles':>7} {'seconds':>8} {'true error (mm)':>16}")
+    for label, state, cycles, seconds, worst in rows:
+        print(f"{label:34} {state:8} {cycles:7d} {seconds:8.3f} {worst:16.4f}")
+    print(f"\n(whole demo {time.time() - started:.0f} s; logs, traces, models and per-cycle CSVs "
+          f"under {out})")
+
+
+if __name__ == "__main__":
+    main()

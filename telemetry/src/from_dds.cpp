@@ -1,0 +1,128 @@
+// DDS samples to records: the subscriber's direction. Samples come from Cyclone's deserializer,
+// which enforces the IDL's bounds; lengths are still clamped to the records' capacity.
+
+#include <algorithm>
+#include <iterator>
+
+#include "convert.hpp"
+#include "dds_common.hpp"
+
+namespace mpos::telemetry::detail {
+
+namespace {
+
+template <std::size_t N>
+std::string name_of(const char (&src)[N]) {
+  return from_bounded(src, N);
+}
+
+template <typename Seq>
+std::size_t length(const Seq& seq, std::size_t cap) noexcept {
+  return seq._buffer == nullptr ? 0 : std::min<std::size_t>(seq._length, cap);
+}
+
+template <typename Seq>
+std::vector<double> doubles(const Seq& seq, std::size_t cap) {
+  const std::size_t n = length(seq, cap);
+  return {seq._buffer, seq._buffer + n};
+}
+
+template <typename Seq>
+std::vector<std::string> names(const Seq& seq, std::size_t cap) {
+  std::vector<std::string> out;
+  const std::size_t n = length(seq, cap);
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out.push_back(name_of(seq._buffer[i]));
+  }
+  return out;
+}
+
+std::string unbounded(const char* s) { return s == nullptr ? std::string() : std::string(s); }
+
+}  // namespace
+
+void from_dds(const mpos_telemetry_Cycle& in, CycleRecord& out) noexcept {
+  out = CycleRecord{};
+  out.ipoc = in.ipoc;
+  out.t_ns = in.t_ns;
+  out.packet_received_ns = in.packet_received_ns;
+  out.answer_sent_ns = in.answer_sent_ns;
+  const std::size_t n = std::min(length(in.delta_s, kMaxSignals), length(in.validity, kMaxSignals));
+  out.signals = static_cast<std::uint32_t>(n);
+  std::copy_n(in.delta_s._buffer, n, out.delta_s.begin());
+  std::copy_n(in.validity._buffer, n, out.validity.begin());
+  std::copy(std::begin(in.delta_r), std::end(in.delta_r), out.delta_r.begin());
+  std::copy(std::begin(in.correction_sent), std::end(in.correction_sent),
+            out.correction_sent.begin());
+  std::copy(std::begin(in.offset), std::end(in.offset), out.offset.begin());
+  out.state = in.state;
+  out.fault = in.fault;
+  out.model_variant = in.model_variant;
+}
+
+void from_dds(const mpos_telemetry_Status& in, StatusRecord& out) {
+  out.daemon = name_of(in.daemon);
+  out.t_ns = in.t_ns;
+  out.state = in.state;
+  out.state_name = name_of(in.state_name);
+  out.fault = in.fault;
+  out.fault_detail = in.fault_detail;
+  out.fault_text = name_of(in.fault_text);
+  out.model_id = name_of(in.model_id);
+  out.model_version = in.model_version;
+  out.signal_mask = in.signal_mask;
+  const std::size_t n = length(in.signals, kMaxSignals);
+  out.signals.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const mpos_telemetry_SignalHealth& h = in.signals._buffer[i];
+    out.signals[i] = SignalHealth{name_of(h.name), h.value, h.state};
+  }
+  const mpos_telemetry_Counters& c = in.counters;
+  out.counters = StatusCounters{c.packets,        c.answers,          c.late,
+                                c.lost,           c.foreign,          c.malformed,
+                                c.send_errors,    c.restarts,         c.silences,
+                                c.ring_drops,     c.compute_overruns, c.acquisition_overruns,
+                                c.telemetry_drops};
+  out.robot_connected = in.robot_connected;
+}
+
+void from_dds(const mpos_telemetry_TrainingResult& in, TrainingRecord& out) {
+  out.daemon = name_of(in.daemon);
+  out.t_ns = in.t_ns;
+  out.dofs = names(in.dofs, kMaxDofs);
+  out.signals = names(in.signals, kMaxSignals);
+  out.n = in.n;
+  out.m = in.m;
+  out.j = doubles(in.J, kMaxSignals * kMaxDofs);
+  out.r2 = doubles(in.r2, kMaxDofs);
+  out.r2_total = in.r2_total;
+  out.singular_values = doubles(in.singular_values, kMaxSignals);
+  out.trace_file = unbounded(in.trace_file);
+  out.model_file = unbounded(in.model_file);
+  out.accepted = in.accepted;
+  out.warnings = names(in.warnings, in.warnings._length);
+}
+
+void from_dds(const mpos_telemetry_Latency& in, LatencyRecord& out) {
+  out.daemon = name_of(in.daemon);
+  out.t_ns = in.t_ns;
+  out.period_ns = in.period_ns;
+  const std::size_t n = length(in.series, kMaxLatencySeries);
+  out.series.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const mpos_telemetry_LatencySeries& s = in.series._buffer[i];
+    out.series[i] = LatencySeries{name_of(s.name), s.count, s.p50_ns, s.p99_ns, s.max_ns};
+  }
+}
+
+void from_dds(const mpos_telemetry_FaultEvent& in, FaultRecord& out) {
+  out.daemon = name_of(in.daemon);
+  out.t_ns = in.t_ns;
+  out.ipoc = in.ipoc;
+  out.code = in.code;
+  out.detail = in.detail;
+  out.text = name_of(in.text);
+}
+
+}  // namespace mpos::telemetry::detail
