@@ -67,11 +67,13 @@ def main():
         show_position("part (2, -1, 1)", cell.position((2, -1, 1, 0, 0, 0))["program"])
         s = cell.position((-3, 2, 2.5, 0, 0, 0), kill=("s4", "dead"))
         show_position("s4 dies mid-positioning", s["program"])
-        switch = [h for h in cell.status()["history"] if h.get("event") == "model_switch"]
         killed = next(x["fault_since_ipoc"] for x in s["sensors"] if x["name"] == "s4")
+        switch = [h for h in cell.status()["history"] if h.get("event") == "model_switch"
+                  and h.get("variant") == "the model without s4" and h["ipoc"] >= killed]
         if switch:
             print(f"s4 died at IPOC {killed}; mposd switched to '{switch[0]['variant']}' at IPOC "
-                  f"{switch[0]['ipoc']} ({(switch[0]['ipoc'] - killed) // 4} cycles later)")
+                  f"{switch[0]['ipoc']} ({(switch[0]['ipoc'] - killed) // 4} cycles later; the "
+                  f"switch is in the compute step that first sees the loss)")
         s = cell.position((1, 1, -1, 0, 0, 0), kill=("s1", "nan"))
         st = cell.status()
         print(f"s1 lost too: the robot program ended in '{s['program']['state']}'; mposd: fault "
