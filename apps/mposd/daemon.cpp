@@ -153,6 +153,12 @@ Daemon::Daemon(config::DaemonConfig cfg) : cfg_(std::move(cfg)) {
   }
   if (!cfg_.model.empty()) {
     load_model(cfg_.model);
+  } else {
+    // No model yet, but the configured limits and cycle apply from the start (a training moves
+    // the robot under them).
+    active_ = std::make_unique<rt::ActiveModel>();
+    active_->params = loop_params(cfg_);
+    pipeline_->publish_model(*active_);
   }
   control_ = std::make_unique<ControlSocket>(cfg_.control.socket, cfg_.control.mode);
   telemetry_ = std::make_unique<TelemetryBridge>(cfg_.telemetry);

@@ -2,6 +2,7 @@
 // running a training, and re-solving J when several signals are lost at once.
 
 #include <bit>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -112,13 +113,14 @@ std::string Daemon::start_training(bool force) {
   if (!pipeline_->request(r)) {
     return "error: request queue full, try again";
   }
-  const double seconds = r.plan.motion_duration() +
-                         (r.plan.settle_cycles + r.plan.nominal_cycles + r.plan.tail_cycles) *
-                             cfg_.robot.cycle_ms / 1000.0;
+  const double seconds =
+      r.plan.motion_duration() +
+      static_cast<double>(r.plan.settle_cycles + r.plan.nominal_cycles + r.plan.tail_cycles) *
+          cfg_.robot.cycle_ms / 1000.0;
   training_ = std::move(session);
   training_status_ = {{"state", "running"}, {"expected_s", seconds}, {"force", force}};
   std::cerr << "mposd: training started (" << seconds << " s)\n";
-  return "ok: training started, about " + std::to_string(static_cast<int>(seconds + 0.5)) + " s";
+  return "ok: training started, about " + std::to_string(std::lround(seconds)) + " s";
 }
 
 void Daemon::poll_training() {

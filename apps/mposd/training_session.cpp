@@ -11,7 +11,7 @@ namespace mpos::daemon {
 namespace {
 
 // 2026-12-13T09:00:00Z → 20261213T090000Z, for file names.
-std::string compact(std::string stamp) {
+std::string compact(const std::string& stamp) {
   std::string out;
   for (const char c : stamp) {
     if (c != '-' && c != ':') {
@@ -23,8 +23,9 @@ std::string compact(std::string stamp) {
 
 }  // namespace
 
-TrainingPlan make_training_plan(const config::TrainingConfig& t) {
+TrainingPlan make_training_plan(const config::TrainingConfig& t, int cycle_ms) {
   TrainingPlan plan;
+  plan.cycle_s = cycle_ms / 1000.0;
   for (const Dof d : t.dofs) {
     TrainingSweep& s = plan.sweep[plan.sweeps++];
     s.dof = d;
@@ -37,7 +38,7 @@ TrainingPlan make_training_plan(const config::TrainingConfig& t) {
 }
 
 TrainingSession::TrainingSession(const config::DaemonConfig& cfg, bool force)
-    : cfg_(cfg), plan_(make_training_plan(cfg.training)), force_(force), started_(utc_timestamp()) {
+    : cfg_(cfg), plan_(make_training_plan(cfg.training, cfg.robot.cycle_ms)), force_(force), started_(utc_timestamp()) {
   const double cycles = plan_.motion_duration() / (cfg.robot.cycle_ms / 1000.0) +
                         plan_.settle_cycles + plan_.nominal_cycles + plan_.tail_cycles;
   rows_.reserve(static_cast<std::size_t>(cycles) + 16);

@@ -20,7 +20,7 @@
 namespace mpos::daemon {
 
 // The plan of the configured training: each DOF over its range at the configured speed.
-TrainingPlan make_training_plan(const config::TrainingConfig& t);
+TrainingPlan make_training_plan(const config::TrainingConfig& t, int cycle_ms);
 
 struct TrainingOutcome {
   Trace trace;

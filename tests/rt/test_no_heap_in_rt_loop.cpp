@@ -156,6 +156,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   train.plan.sweep[0] = {Dof::X, 0.2, 2.0};
   train.plan.settle_cycles = 10;
   train.plan.nominal_cycles = 20;
+  train.plan.cycle_s = 0.004;
   ASSERT_TRUE(pipeline.request(train));
 
   rt::set_loop_hooks(&start_counting, &stop_counting);

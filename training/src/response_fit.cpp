@@ -24,7 +24,7 @@ std::optional<RobotResponse> fit_robot_response(const Eigen::MatrixXd& commanded
                                                 const Eigen::MatrixXd& measured, double cycle_s,
                                                 int max_delay) {
   if (commanded.rows() != measured.rows() || commanded.cols() != measured.cols() ||
-      commanded.rows() < 4 * (max_delay + 1) || !(cycle_s > 0.0)) {
+      commanded.rows() < Eigen::Index{4} * (max_delay + 1) || !(cycle_s > 0.0)) {
     return std::nullopt;
   }
   if (commanded.cwiseAbs().maxCoeff() == 0.0) {

@@ -216,7 +216,7 @@ void ComputeStage::training_step(const ActiveModel& model, const SignalFrame& fr
   const std::uint32_t recorded_from = plan_.settle_cycles;
   const std::uint32_t motion_from = recorded_from + plan_.nominal_cycles;
   const auto motion_cycles =
-      static_cast<std::uint32_t>(std::ceil(plan_.motion_duration() / p.cycle_s));
+      static_cast<std::uint32_t>(std::ceil(plan_.motion_duration() / plan_.cycle_s));
   const std::uint32_t end = motion_from + motion_cycles + plan_.tail_cycles;
   if (cycle >= end) {
     cmd_.state = LoopState::kIdle;
@@ -238,7 +238,7 @@ void ComputeStage::training_step(const ActiveModel& model, const SignalFrame& fr
   if (cycle >= motion_from) {
     // The robot's clock (one cycle per packet), not ours, times the motion: its speed is then
     // exact whatever our wake-up jitter.
-    target += plan_.offset_at(static_cast<double>(cycle - motion_from) * p.cycle_s);
+    target += plan_.offset_at(static_cast<double>(cycle - motion_from) * plan_.cycle_s);
   }
   apply(target - cmd_.offset, p, now_ns);
 }
@@ -305,13 +305,10 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
     // A motion that has just begun waits for its signals: after RSI was off (the robot program
     // moved the arm), signals carried in the robot's packets are stale until a few packets
     // have come again. Losing a signal later is a failure; not having it yet is not.
-    if (cmd_.invalid_mask == 0) {
-      awaiting_signals_ = false;
-    } else if (seconds(now_ns - started_ns_) <= p.mask_wait_s) {
+    if (cmd_.invalid_mask != 0 && seconds(now_ns - started_ns_) <= p.mask_wait_s) {
       return cmd_;
-    } else {
-      awaiting_signals_ = false;
     }
+    awaiting_signals_ = false;  // all there, or waited long enough: judge them from now on
   }
   if (blind) {
     fault(FaultCode::kUnobservable, static_cast<std::size_t>(blind_dof));

@@ -36,6 +36,7 @@ struct TrainingPlan {
   std::uint32_t settle_cycles = 25;   // at rest before anything is recorded
   std::uint32_t nominal_cycles = 50;  // at rest, recorded: r0 and s0 are their averages
   std::uint32_t tail_cycles = 25;     // at rest after the last sweep, recorded
+  double cycle_s = 0.012;             // the robot's cycle: one step of the motion per packet
 
   double motion_duration() const noexcept {
     double total = 0.0;

@@ -39,7 +39,9 @@ struct TrainingSample {
 // fault_detail of kSignalInvalid when the whole frame is stale rather than one signal invalid.
 inline constexpr std::uint8_t kStaleFrameDetail = 255;
 
-class ComputeStage {
+// Members are grouped by purpose, not packed: one instance, and 52 bytes of padding in a 40 KB
+// object do not matter.
+class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
  public:
   // A request from the control side, applied at the next cycle.
   void request(const ControlRequest& r) noexcept;
