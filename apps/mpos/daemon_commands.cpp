@@ -19,7 +19,7 @@ template <typename Finished>
 nlohmann::json poll(const DaemonArgs& args, const std::string& request, Finished finished) {
   const auto until = Clock::now() + std::chrono::duration<double>(args.timeout_s);
   while (true) {
-    const nlohmann::json j = nlohmann::json::parse(daemon::control_request(args.socket, request));
+    nlohmann::json j = nlohmann::json::parse(daemon::control_request(args.socket, request));
     if (finished(j) || Clock::now() > until) {
       return j;
     }

@@ -5,6 +5,9 @@
 
 #include "daemon_commands.hpp"
 #include "exit_codes.hpp"
+#include "monitor_command.hpp"
+#include "plot_command.hpp"
+#include "record_command.hpp"
 #include "solve_command.hpp"
 
 namespace {
@@ -16,6 +19,12 @@ int run(int argc, char** argv) {
   CLI::App* solve = mpos::cli::add_solve_command(app, solve_args);
   mpos::cli::DaemonArgs daemon_args;
   const std::vector<CLI::App*> daemon_commands = mpos::cli::add_daemon_commands(app, daemon_args);
+  mpos::cli::MonitorArgs monitor_args;
+  CLI::App* monitor = mpos::cli::add_monitor_command(app, monitor_args);
+  mpos::cli::RecordArgs record_args;
+  CLI::App* record = mpos::cli::add_record_command(app, record_args);
+  mpos::cli::PlotArgs plot_args;
+  CLI::App* plot = mpos::cli::add_plot_command(app, plot_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -29,6 +38,15 @@ int run(int argc, char** argv) {
   try {
     if (solve->parsed()) {
       return mpos::cli::run_solve(solve_args);
+    }
+    if (monitor->parsed()) {
+      return mpos::cli::run_monitor(monitor_args);
+    }
+    if (record->parsed()) {
+      return mpos::cli::run_record(record_args);
+    }
+    if (plot->parsed()) {
+      return mpos::cli::run_plot(plot_args);
     }
     for (CLI::App* cmd : daemon_commands) {
       if (cmd->parsed()) {
