@@ -16,7 +16,7 @@ class CellError(RuntimeError):
 class Cell:
     def __init__(self, bin_dir, tmp, cycle_ms=12, mode="relative", port=49500, seed=1,
                  training_dofs=("X", "Y", "Z", "A"), controller="predictive", extra_yaml="",
-                 cellsim_args=()):
+                 cellsim_args=(), telemetry=None):
         self.bin = bin_dir
         self.tmp = tmp
         self.cycle_ms = cycle_ms
@@ -27,6 +27,9 @@ class Cell:
         self.controller = controller
         self.extra_yaml = extra_yaml
         self.cellsim_args = list(cellsim_args)
+        # Each cell its own DDS domain, on loopback.
+        self.domain = 100 + port % 100
+        self.telemetry = telemetry if telemetry is not None else f"{{domain_id: {self.domain}}}"
         self.cell_sock = os.path.join(tmp, "cell.sock")
         self.mposd_sock = os.path.join(tmp, "mposd.sock")
         self.procs = []
@@ -61,7 +64,7 @@ training:
   speed_mm_s: 10
   speed_deg_s: 1
   directory: {self.tmp}/training
-telemetry: {{domain_id: {100 + self.port % 100}}}
+telemetry: {self.telemetry}
 control: {{socket: {self.mposd_sock}}}
 {self.extra_yaml}"""
 
@@ -109,6 +112,10 @@ control: {{socket: {self.mposd_sock}}}
                 p.kill()
         self.procs = []
 
+    def csv_path(self):
+        """The cellsim's per-cycle CSV: written when it exits (after stop())."""
+        return os.path.join(self.tmp, "cell.csv")
+
     def cell(self, *words):
         out = subprocess.run([f"{self.bin}/mpos-cellsim", "ctl", "--control", self.cell_sock]
                              + [str(w) for w in words], capture_output=True, text=True)
@@ -137,6 +144,12 @@ control: {{socket: {self.mposd_sock}}}
         out = self.mpos("train", *(["--force"] if force else []), check=False)
         training = self.status()["training"]
         return out, training
+
+    def record(self, seconds, out, faults=None):
+        """Starts `mpos record` on this cell's DDS domain; returns the process (wait for it)."""
+        args = [f"{self.bin}/mpos", "record", "--domain", str(self.domain), "--out", out,
+                "--seconds", str(seconds)] + (["--faults", faults] if faults else [])
+        return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
     def position(self, part, kill=None, kill_after_s=0.3, timeout_s=30):
         """A new part, the robot program's positioning through the RSI tags; optionally a sensor

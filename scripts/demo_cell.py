@@ -8,6 +8,7 @@ Usage: demo_cell.py BIN_DIR OUT_DIR
 import json
 import os
 import shutil
+import subprocess
 import sys
 import time
 
@@ -30,6 +31,15 @@ def show_position(label, program):
     rows.append((label, program["state"], program["cycles"], program["seconds"], worst))
 
 
+def plots(bin_dir, out, trace):
+    line("Plots (paper Figs. 3 and 6-7)")
+    for args in (["trace", trace, "--out", os.path.join(out, "fig3-trace.png")],
+                 ["run", os.path.join(out, "run.csv"), "--tolerance-deg", "0.01", "--out",
+                  os.path.join(out, "fig6-run.png")]):
+        r = subprocess.run([f"{bin_dir}/mpos", "plot"] + args, capture_output=True, text=True)
+        print((r.stdout + r.stderr).strip() or f"mpos plot {args[0]}: exit {r.returncode}")
+
+
 def main():
     bin_dir, out = sys.argv[1], sys.argv[2]
     shutil.rmtree(out, ignore_errors=True)
@@ -46,9 +56,15 @@ def main():
         print(result.stdout, end="")
         if t.get("state") != "done":
             raise SystemExit(f"training failed: {t}")
-        for part in [(3.0, -2.0, 1.5, 0.3, 0, 0), (-4.5, 3.5, -2.0, -0.5, 0, 0)]:
+        trace = t.get("trace")
+        for n, part in enumerate([(3.0, -2.0, 1.5, 0.3, 0, 0), (-4.5, 3.5, -2.0, -0.5, 0, 0)]):
             line(f"A new part, off by {part[:3]} mm and {part[3]} deg: positioning")
+            recorder = cell.record(3.0, os.path.join(out, "run.csv")) if n == 0 else None
+            time.sleep(0.5 if recorder else 0)  # let the recorder find mposd on DDS
             show_position(f"part {part[:4]}", cell.position(part)["program"])
+            if recorder:
+                print(recorder.communicate()[0].strip())
+        plots(bin_dir, out, trace)
         c = cell.cell("status")["counters"]
         print(f"robot side: {c['packets']} packets, {c['late']} late answers, "
               f"largest step {cell.cell('status')['max_step']}")

@@ -51,5 +51,8 @@ add_test(NAME e2e_cell_sensor_failure
 add_test(NAME e2e_cell_observability
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_cell.py ${CMAKE_BINARY_DIR}/bin
           observability 49511)
-set_tests_properties(e2e_cell_sensor_failure e2e_cell_observability PROPERTIES RUN_SERIAL TRUE
-                     TIMEOUT 180)
+add_test(NAME e2e_cell_telemetry
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_cell.py ${CMAKE_BINARY_DIR}/bin
+          telemetry 49514)
+set_tests_properties(e2e_cell_sensor_failure e2e_cell_observability e2e_cell_telemetry
+                     PROPERTIES RUN_SERIAL TRUE TIMEOUT 180)

@@ -7,7 +7,7 @@ namespace mpos::daemon {
 telemetry::CycleRecord to_cycle_record(const rt::CycleSample& s) {
   telemetry::CycleRecord r;
   const rt::CorrectionCommand& c = s.command;
-  r.ipoc = c.ipoc;
+  r.ipoc = s.ipoc;
   r.t_ns = c.made_ns;
   r.packet_received_ns = s.received_ns;
   r.answer_sent_ns = s.answered_ns;

@@ -9,6 +9,8 @@
                              a second kill leaves Y blind: safe stop, zero corrections, the fault
                              names Y
   observability PORT         train X, Y, Z, B: B is flagged and the model is not activated
+  telemetry PORT             `mpos record` in another process gets every cycle of a positioning
+                             run in order; with DDS failing to start mposd runs on unchanged
 Usage: test_cell.py BIN_DIR CASE ARGS...
 """
 import os
@@ -149,11 +151,66 @@ def observability(bin_dir, tmp, port):
         cell.stop()
 
 
+def telemetry(bin_dir, tmp, port):
+    """A subscriber in another process (`mpos record`) gets every cycle of a positioning run, in
+    order; with DDS failing to start, mposd runs on unchanged."""
+    import csv
+    cell = Cell(bin_dir, tmp, cycle_ms=12, mode="absolute", port=int(port),
+                training_dofs=("X", "Y", "Z"))
+    cell.start()
+    try:
+        out, t = cell.train()
+        check(t.get("activated"), "training activated")
+        rec = os.path.join(tmp, "run.csv")
+        recorder = cell.record(4.0, rec)
+        time.sleep(1.0)  # the recorder finds mposd on DDS
+        program = cell.position((2, -1.5, 1, 0, 0, 0))["program"]
+        true_error_ok(program, "positioning while recorded")
+        log = recorder.communicate(timeout=30)[0]
+        check(recorder.returncode == 0, f"mpos record exit {recorder.returncode}: {log.strip()}")
+        rows = list(csv.DictReader(open(rec)))
+        ipocs = [int(r["ipoc"]) for r in rows]
+        check(len(rows) > 100 and ipocs == sorted(set(ipocs)),
+              f"{len(rows)} cycles recorded, in IPOC order, none twice")
+        done = [r for r in rows if r["state"] == "3"]
+        check(bool(done), "the recording shows the loop reach done")
+        st = cell.status()
+        held = cell.cell("status")["correction"]
+        last = rows[-1]
+        check(all(abs(float(last[f"offset_{d}"]) - held[d]) < 2e-4 for d in "XYZ"),
+              f"the last recorded offset {[last[f'offset_{d}'] for d in 'XYZ']} is the robot's "
+              f"{[held[d] for d in 'XYZ']}")
+        check(st["counters"]["telemetry_drops"] == 0, "no telemetry drops")
+    finally:
+        cell.stop()
+    # Every packet mposd answered within the recording is there (the robot's own record).
+    answered = [int(r["ipoc"]) for r in csv.DictReader(open(cell.csv_path()))
+                if r["sent"] == "1" and ipocs and ipocs[0] <= int(r["ipoc"]) <= ipocs[-1]]
+    check(ipocs == answered, f"recorded {len(ipocs)} cycles = the {len(answered)} packets "
+          f"answered meanwhile")
+
+    tmp2 = os.path.join(tmp, "no-dds")
+    os.makedirs(tmp2)
+    cell = Cell(bin_dir, tmp2, cycle_ms=12, mode="relative", port=int(port) + 1,
+                training_dofs=("X", "Y", "Z"), telemetry="{interface: nonexistent0}")
+    cell.start()
+    try:
+        log = open(os.path.join(tmp2, "mposd.log")).read()
+        check("telemetry off" in log, "DDS failing to start is logged, and mposd runs on")
+        out, t = cell.train()
+        check(t.get("activated"), "training without telemetry")
+        true_error_ok(cell.position((1, 1, -1, 0, 0, 0))["program"], "positioning without DDS")
+        check_robot_side(cell)
+    finally:
+        cell.stop()
+
+
 def main():
     bin_dir, case, args = sys.argv[1], sys.argv[2], sys.argv[3:]
     with tempfile.TemporaryDirectory() as tmp:
         try:
-            {"accuracy": accuracy, "failure": failure, "observability": observability}[case](
+            {"accuracy": accuracy, "failure": failure, "observability": observability,
+             "telemetry": telemetry}[case](
                 bin_dir, tmp, *args)
         except Exception as e:  # noqa: BLE001 - report and show the logs
             print(f"FAIL {e!r}")

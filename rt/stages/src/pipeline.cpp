@@ -151,6 +151,7 @@ void Pipeline::rsi_loop() noexcept {
           event(RtEvent::Kind::kSendFailed, in.ipoc, link_.last_problem());
         }
         answer_latency_.record(took);
+        cycle_.ipoc = in.ipoc;
         cycle_.received_ns = in.received_ns;
         cycle_.answered_ns = in.received_ns + took;
         cycle_.correction_sent = out.correction;

@@ -61,6 +61,7 @@ struct CorrectionCommand {
 
 // One answered packet, for telemetry: what came, when the answer left, what it carried.
 struct CycleSample {
+  std::uint64_t ipoc = 0;  // of the packet answered
   std::int64_t received_ns = 0;
   std::int64_t answered_ns = 0;
   PoseVector correction_sent = PoseVector::Zero();  // RKorr as sent (mode-dependent)
