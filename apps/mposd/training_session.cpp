@@ -38,7 +38,10 @@ TrainingPlan make_training_plan(const config::TrainingConfig& t, int cycle_ms) {
 }
 
 TrainingSession::TrainingSession(const config::DaemonConfig& cfg, bool force)
-    : cfg_(cfg), plan_(make_training_plan(cfg.training, cfg.robot.cycle_ms)), force_(force), started_(utc_timestamp()) {
+    : cfg_(cfg),
+      plan_(make_training_plan(cfg.training, cfg.robot.cycle_ms)),
+      force_(force),
+      started_(utc_timestamp()) {
   const double cycles = plan_.motion_duration() / (cfg.robot.cycle_ms / 1000.0) +
                         plan_.settle_cycles + plan_.nominal_cycles + plan_.tail_cycles;
   rows_.reserve(static_cast<std::size_t>(cycles) + 16);

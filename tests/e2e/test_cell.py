@@ -153,14 +153,22 @@ def observability(bin_dir, tmp, port):
 
 def telemetry(bin_dir, tmp, port):
     """A subscriber in another process (`mpos record`) gets every cycle of a positioning run, in
-    order; with DDS failing to start, mposd runs on unchanged."""
+    order, while another one has stalled (reliable, keep-all, never taking); with DDS failing to
+    start, mposd runs on unchanged."""
     import csv
+    import subprocess
     cell = Cell(bin_dir, tmp, cycle_ms=12, mode="absolute", port=int(port),
                 training_dofs=("X", "Y", "Z"))
     cell.start()
+    stalled = None
     try:
         out, t = cell.train()
         check(t.get("activated"), "training activated")
+        stalled = subprocess.Popen(
+            [f"{bin_dir}/telemetry_test_peer", "stall-keepall", "--domain", str(cell.domain),
+             "--partition", "", "--reliable", "--timeout-ms", "10000"],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        check(stalled.stdout.readline().strip() == "ready", "a stalled subscriber is matched")
         rec = os.path.join(tmp, "run.csv")
         recorder = cell.record(4.0, rec)
         time.sleep(1.0)  # the recorder finds mposd on DDS
@@ -180,8 +188,16 @@ def telemetry(bin_dir, tmp, port):
         check(all(abs(float(last[f"offset_{d}"]) - held[d]) < 2e-4 for d in "XYZ"),
               f"the last recorded offset {[last[f'offset_{d}'] for d in 'XYZ']} is the robot's "
               f"{[held[d] for d in 'XYZ']}")
-        check(st["counters"]["telemetry_drops"] == 0, "no telemetry drops")
+        # The stalled reader never acknowledges: what the writers could not place is counted,
+        # never waited for; the answers above were on time all the same.
+        print(f"info telemetry drops with a stalled subscriber: "
+              f"{st['counters']['telemetry_drops']}, cycles published "
+              f"{st['counters']['telemetry_cycles']}")
+        check_robot_side(cell)
     finally:
+        if stalled:
+            stalled.stdin.close()
+            stalled.wait(timeout=10)
         cell.stop()
     # Every packet mposd answered within the recording is there (the robot's own record).
     answered = [int(r["ipoc"]) for r in csv.DictReader(open(cell.csv_path()))
