@@ -16,7 +16,7 @@ class CellError(RuntimeError):
 class Cell:
     def __init__(self, bin_dir, tmp, cycle_ms=12, mode="relative", port=49500, seed=1,
                  training_dofs=("X", "Y", "Z", "A"), controller="predictive", extra_yaml="",
-                 cellsim_args=(), telemetry=None):
+                 cellsim_args=(), telemetry=None, sensors="rsi"):
         self.bin = bin_dir
         self.tmp = tmp
         self.cycle_ms = cycle_ms
@@ -27,6 +27,12 @@ class Cell:
         self.controller = controller
         self.extra_yaml = extra_yaml
         self.cellsim_args = list(cellsim_args)
+        # rsi: the sensor values come as RSI tags in <Rob>; udp: as the MPSG stream.
+        self.sensors = sensors
+        self.udp_port = port + 1000
+        if sensors == "udp":
+            self.cellsim_args += ["--sensors", "udp", "--udp-target",
+                                  f"127.0.0.1:{self.udp_port}", "--sensor-hz", "250"]
         # Each cell its own DDS domain, on loopback.
         self.domain = 100 + port % 100
         self.telemetry = telemetry if telemetry is not None else f"{{domain_id: {self.domain}}}"
@@ -51,11 +57,7 @@ robot:
   fault_tag: Out.o2
   request_tag: In.i1
 signals:
-  - {{name: s1, source: rsi, tag: AK.A1, min: 20, max: 150, timeout_ms: 50, max_jump: 2}}
-  - {{name: s2, source: rsi, tag: AK.A2, min: 20, max: 150, timeout_ms: 50, max_jump: 2}}
-  - {{name: s3, source: rsi, tag: AK.A3, min: 20, max: 150, timeout_ms: 50, max_jump: 2}}
-  - {{name: s4, source: rsi, tag: AK.A4, min: 20, max: 150, timeout_ms: 50, max_jump: 2}}
-controller: {{kind: {self.controller}}}
+{self.signals_yaml()}controller: {{kind: {self.controller}}}
 positioning: {{tolerance_mm: 0.01, tolerance_deg: 0.01, hold_ms: 120, timeout_s: 20}}
 training:
   dofs: [{dofs}]
@@ -67,6 +69,17 @@ training:
 telemetry: {self.telemetry}
 control: {{socket: {self.mposd_sock}}}
 {self.extra_yaml}"""
+
+    def signals_yaml(self):
+        lines = []
+        for i in range(4):
+            where = (f"source: rsi, tag: AK.A{i + 1}" if self.sensors == "rsi"
+                     else f"source: udp, channel: {i}")
+            lines.append(f"  - {{name: s{i + 1}, {where}, min: 20, max: 150, timeout_ms: 50, "
+                         f"max_jump: 2}}")
+        udp = (f"udp_stream: {{listen_address: 127.0.0.1, port: {self.udp_port}}}\n"
+               if self.sensors == "udp" else "")
+        return "\n".join(lines) + "\n" + udp
 
     def start(self):
         with open(os.path.join(self.tmp, "mposd.yaml"), "w") as f:

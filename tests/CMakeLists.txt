@@ -54,5 +54,9 @@ add_test(NAME e2e_cell_observability
 add_test(NAME e2e_cell_telemetry
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_cell.py ${CMAKE_BINARY_DIR}/bin
           telemetry 49514)
+add_test(NAME e2e_cell_udp_stream
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_cell.py ${CMAKE_BINARY_DIR}/bin
+          udp 49516)
 set_tests_properties(e2e_cell_sensor_failure e2e_cell_observability e2e_cell_telemetry
+                     e2e_cell_udp_stream
                      PROPERTIES RUN_SERIAL TRUE TIMEOUT 180)

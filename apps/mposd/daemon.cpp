@@ -233,6 +233,7 @@ std::string Daemon::status_json() {
                    {"malformed_packets", c.malformed.load()},
                    {"send_errors", c.send_errors.load()},
                    {"restarts", c.restarts.load()},
+                   {"stale_packets", c.stale.load()},
                    {"silences", c.silences.load()},
                    {"ring_drops", pipeline_->ring_drops()},
                    {"training_drops", pipeline_->training_drops()},

@@ -9,11 +9,14 @@
                              a second kill leaves Y blind: safe stop, zero corrections, the fault
                              names Y
   observability PORT         train X, Y, Z, B: B is flagged and the model is not activated
+  udp PORT                   the sensors as the UDP stream at 4 ms: training, a NaN sensor,
+                             lost and late packets, tracking a part on a moving conveyor
   telemetry PORT             `mpos record` in another process gets every cycle of a positioning
                              run in order; with DDS failing to start mposd runs on unchanged
 Usage: test_cell.py BIN_DIR CASE ARGS...
 """
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -104,6 +107,17 @@ def failure(bin_dir, tmp, port):
                  if not v["observable"]}
         check("s4" not in blind and "s1" not in blind,
               f"the drop models without s1 and without s4 see X, Y, Z (blind: {blind})")
+
+        # The daemon's drop model is the J `mpos solve --drop` gives on the same trace.
+        import json
+        solved = os.path.join(tmp, "without_s4.json")
+        subprocess.run([f"{bin_dir}/mpos", "solve", "--trace", model["source_trace"], "--drop",
+                        "s4", "--out", solved], check=True, capture_output=True)
+        cli = json.load(open(solved))["jacobian"]
+        daemon = next(v for v in model["without"] if v["dropped"] == ["s4"])["jacobian"][:3]
+        diff = max(abs(a - b) for ra, rb in zip(cli, daemon) for a, b in zip(ra, rb))
+        check(len(cli) == 3 and diff < 1e-12,
+              f"mpos solve --drop s4 and mposd's drop model agree (largest difference {diff:.1e})")
 
         s = cell.position((3, -2, 1.5, 0, 0, 0), kill=("s4", "dead"))
         true_error_ok(s["program"], "s4 killed mid-positioning")
@@ -221,12 +235,59 @@ def telemetry(bin_dir, tmp, port):
         cell.stop()
 
 
+def udp(bin_dir, tmp, port):
+    """The sensors as the UDP signal stream at 4 ms: training, a NaN sensor mid-positioning,
+    lost and late packets, and tracking a part on a moving conveyor."""
+    cell = Cell(bin_dir, tmp, cycle_ms=4, mode="relative", port=int(port),
+                training_dofs=("X", "Y", "Z"), sensors="udp")
+    cell.start()
+    try:
+        out, t = cell.train()
+        check(t.get("activated"), f"training over the UDP stream: R² {t.get('r2')}")
+        s = cell.position((-2, 2.5, 1.5, 0, 0, 0), kill=("s4", "nan"))  # the conveyor's start
+        true_error_ok(s["program"], "s4 sends NaN mid-positioning")
+        cell.cell("fault", "s4", "ok")
+
+        lost_before = cell.status()["counters"]["lost_packets"]
+        late_before = cell.cell("status")["counters"]["late"]
+        cell.cell("net", "lose", 3)
+        cell.cell("net", "delay", 30, 2)
+        time.sleep(0.5)
+        st = cell.status()
+        check(st["counters"]["lost_packets"] - lost_before == 3,
+              f"mposd counted the 3 lost packets ({st['counters']['lost_packets'] - lost_before})")
+        late = cell.cell("status")["counters"]["late"] - late_before
+        check(late >= 2, f"the robot counted the 2 delayed packets' answers late ({late})")
+        check(st["state"] != "fault", f"mposd carries on after lost and late packets "
+              f"({st['state']})")
+
+        # A conveyor: the part moves 1 mm/s along X while mposd tracks it.
+        cell.mpos("track")
+        start = (-2, 2.5, 1.5)  # where the last part lies; the conveyor moves it on in X
+        time.sleep(0.3)
+        worst_moving = 0.0
+        for step in range(1, 21):
+            cell.cell("part", start[0] + 0.1 * step, start[1], start[2], 0, 0, 0)
+            time.sleep(0.1)
+            worst_moving = max(worst_moving, abs(cell.cell("status")["true_error"]["X"]))
+        time.sleep(1.0)
+        e = cell.cell("status")["true_error"]
+        after = max(abs(e[d]) for d in "XYZ")
+        check(worst_moving < 0.3, f"tracking a part moving at 1 mm/s: X lags at most "
+              f"{worst_moving:.3f} mm")
+        check(after < 0.02, f"the part stopped: true error {after:.4f} mm")
+        cell.mpos("stop")
+        check(not cell.cell("status")["stopped"], "the robot kept RSI running")
+    finally:
+        cell.stop()
+
+
 def main():
     bin_dir, case, args = sys.argv[1], sys.argv[2], sys.argv[3:]
     with tempfile.TemporaryDirectory() as tmp:
         try:
             {"accuracy": accuracy, "failure": failure, "observability": observability,
-             "telemetry": telemetry}[case](
+             "telemetry": telemetry, "udp": udp}[case](
                 bin_dir, tmp, *args)
         except Exception as e:  # noqa: BLE001 - report and show the logs
             print(f"FAIL {e!r}")

@@ -167,17 +167,25 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   const net::Endpoint mposd = link.local();
   char rx[4096];
   std::uint64_t answered = 0;
+  // At least 10 500 packets, and at least 2000 of them while tracking; the compute thread may
+  // step less often than packets come (several share a wake-up when they come this fast), so
+  // the training motion's 545 steps may take more packets on a loaded machine.
   constexpr std::uint64_t kCycles = 10'500;
+  constexpr std::uint64_t kTrackingCycles = 2'000;
+  constexpr std::uint64_t kMaxCycles = 200'000;
   std::uint64_t training_rows = 0;
   bool tracking = false;
+  std::uint64_t tracking_from = kMaxCycles;
   rt::TrainingSample row;
-  for (std::uint64_t ipoc = 1; ipoc <= kCycles; ++ipoc) {
+  for (std::uint64_t ipoc = 1;
+       ipoc <= kMaxCycles && (ipoc <= kCycles || ipoc <= tracking_from + kTrackingCycles); ++ipoc) {
     // Tracking starts once the training motion is over (the compute thread steps once per
     // wake-up, and several packets may share one when they come this fast).
     if (!tracking && pipeline.last_command().trainings_done == 1) {
       EXPECT_EQ(pipeline.last_command().state, rt::LoopState::kIdle);
       ASSERT_TRUE(pipeline.request(rt::LoopRequest::kTrack));
       tracking = true;
+      tracking_from = ipoc;
     }
     while (pipeline.pop_training_sample(row)) {
       ++training_rows;

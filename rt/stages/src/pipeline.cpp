@@ -164,6 +164,9 @@ void Pipeline::rsi_loop() noexcept {
           event(RtEvent::Kind::kRestart, answerer_.session(), "new RSI session");
         }
         connected_.store(true, std::memory_order_relaxed);
+        if (answerer_.stale()) {
+          break;  // answered; it does not drive the loop
+        }
         sample.input = in;
         sample.link_session = answerer_.session();
         sample.new_session = new_session;

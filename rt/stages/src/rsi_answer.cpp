@@ -8,8 +8,22 @@ namespace mpos::rt {
 bool RsiAnswerer::on_packet(const RobotInput& in, LinkCounters& counters) noexcept {
   counters.packets.fetch_add(1, std::memory_order_relaxed);
   silent_ns_ = 0;
+  stale_ = false;
   bool new_session = !connected_;
   if (connected_) {
+    // A little behind the newest: one packet overtaken by the next on the way. Far behind: the
+    // controller started RSI again.
+    constexpr std::uint64_t kReorderCycles = 16;
+    if (in.ipoc < last_ipoc_ && ipoc_step_ != 0 &&
+        last_ipoc_ - in.ipoc <= kReorderCycles * ipoc_step_) {
+      counters.stale.fetch_add(1, std::memory_order_relaxed);
+      // Its gap was counted as a loss when the newer packet came; it was late, not lost.
+      if (counters.lost.load(std::memory_order_relaxed) > 0) {
+        counters.lost.fetch_sub(1, std::memory_order_relaxed);
+      }
+      stale_ = true;
+      return false;
+    }
     if (in.ipoc < last_ipoc_) {
       counters.restarts.fetch_add(1, std::memory_order_relaxed);
       new_session = true;
@@ -36,8 +50,9 @@ bool RsiAnswerer::on_packet(const RobotInput& in, LinkCounters& counters) noexce
 void RsiAnswerer::answer(const RobotInput& in, const CorrectionCommand& latest,
                          RobotOutput& out) noexcept {
   out.ipoc = in.ipoc;
-  // A command of an older link session is stale: hold what was sent.
-  PoseVector target = latest.session == session_ ? latest.offset : sent_;
+  // A command of an older link session is stale: hold what was sent. So is a stale packet's
+  // answer: the controller has moved on, and what it carries might never be applied.
+  PoseVector target = latest.session == session_ && !stale_ ? latest.offset : sent_;
   PoseVector next = sent_;
   for (Eigen::Index d = 0; d < 6; ++d) {
     if ((p_.dof_mask & (1U << static_cast<unsigned>(d))) == 0 || !std::isfinite(target[d])) {

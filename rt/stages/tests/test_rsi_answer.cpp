@@ -192,5 +192,33 @@ TEST(RsiAnswer, WritesStatusDoneAndFaultOutputs) {
   EXPECT_DOUBLE_EQ(out.outputs[2], 1.0);
 }
 
+TEST(RsiAnswer, APacketOvertakenOnTheWayIsStaleNotARestart) {
+  RsiParams p;
+  p.relative = true;
+  RsiAnswerer a(p);
+  LinkCounters n;
+  RobotOutput out;
+  a.on_packet(packet(4000), n);
+  a.on_packet(packet(4004), n);
+  a.answer(packet(4004), command(1, 0.0), out);
+  a.on_packet(packet(4012), n);  // 4008 is late on the way
+  a.answer(packet(4012), command(1, 0.2), out);
+  EXPECT_NEAR(out.correction[0], 0.2, 1e-12);
+  EXPECT_FALSE(a.on_packet(packet(4008), n));  // not a new session
+  EXPECT_TRUE(a.stale());
+  a.answer(packet(4008), command(1, 0.5), out);
+  EXPECT_EQ(out.ipoc, 4008U);
+  EXPECT_EQ(out.correction, PoseVector::Zero());  // nothing new on a packet the robot dropped
+  EXPECT_EQ(n.stale.load(), 1U);
+  EXPECT_EQ(n.lost.load(), 0U);  // the gap it left was counted, then taken back
+  EXPECT_EQ(n.restarts.load(), 0U);
+  a.on_packet(packet(4016), n);
+  a.answer(packet(4016), command(1, 0.5), out);
+  EXPECT_NEAR(out.correction[0], 0.3, 1e-12);  // the increment goes out with the next one
+  EXPECT_FALSE(a.stale());
+  EXPECT_TRUE(a.on_packet(packet(100), n));  // far back: the controller restarted RSI
+  EXPECT_EQ(n.restarts.load(), 1U);
+}
+
 }  // namespace
 }  // namespace mpos::rt

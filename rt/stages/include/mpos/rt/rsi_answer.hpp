@@ -37,6 +37,7 @@ struct LinkCounters {
   std::atomic<std::uint64_t> malformed{0};  // datagrams from the robot that did not parse
   std::atomic<std::uint64_t> send_errors{0};
   std::atomic<std::uint64_t> restarts{0};  // the robot's IPOC went back: a new RSI session
+  std::atomic<std::uint64_t> stale{0};     // a packet older than one already seen (reordered)
   std::atomic<std::uint64_t> silences{0};  // the robot stopped sending for silence_cycles
   std::atomic<std::uint64_t> max_answer_ns{0};
 };
@@ -55,6 +56,9 @@ class RsiAnswerer {
   // Nothing arrived for `waited_ns`. Returns true when this makes the robot count as silent.
   bool on_silence(std::int64_t waited_ns, LinkCounters& counters) noexcept;
 
+  // The packet just accepted is older than one seen before (delayed on the way): it is answered
+  // with no new correction and does not drive the loop.
+  bool stale() const noexcept { return stale_; }
   std::uint64_t session() const noexcept { return session_; }
   bool connected() const noexcept { return connected_; }
   const PoseVector& sent_offset() const noexcept { return sent_; }
@@ -63,6 +67,7 @@ class RsiAnswerer {
   RsiParams p_;
   std::uint64_t session_ = 0;
   bool connected_ = false;
+  bool stale_ = false;
   std::uint64_t last_ipoc_ = 0;
   std::uint64_t ipoc_step_ = 0;  // the smallest positive IPOC increment seen (ms or counts)
   std::int64_t silent_ns_ = 0;
