@@ -447,8 +447,10 @@ TEST(CellSimProcess, LostPacketsLeaveAnIpocGapAndDelayedOnesArriveLate) {
   EXPECT_GE(peer.seen().back().delay, 3);  // <Delay D> counts them for mposd to see
 
   const std::uint64_t late_before = counter(j, "late");
-  ASSERT_EQ(sim.ctl("net delay 30 2").code, 0);
+  // Counted before the request: on a slow machine (a sanitizer build) the delayed packets may
+  // already have come by the time the reply does.
   const std::size_t after_delay = peer.count();
+  ASSERT_EQ(sim.ctl("net delay 30 2").code, 0);
   ASSERT_TRUE(wait_until([&] { return peer.count() >= after_delay + 30; }, 5000));
   seen = peer.seen();
   int out_of_order = 0;
