@@ -94,7 +94,10 @@ control: {{socket: {self.mposd_sock}}}
         self.procs.append(subprocess.Popen(
             [f"{self.bin}/mpos-cellsim", "--address", "127.0.0.1", "--port", str(self.port),
              "--cycle-ms", str(self.cycle_ms), "--mode", self.mode, "--control", self.cell_sock,
-             "--seed", str(self.seed), "--csv", os.path.join(self.tmp, "cell.csv")]
+             "--seed", str(self.seed), "--csv", os.path.join(self.tmp, "cell.csv"),
+             # A controller keeps its cycle; where SCHED_FIFO is not allowed it says so and
+             # runs normally. Below mposd's RT threads (90, 85, 80).
+             "--rt-priority", "70"]
             + self.cellsim_args, stdout=cell_log, stderr=subprocess.STDOUT))
         self._wait_for(self.cell_sock)
         # mposd must see the robot before a training can start.
