@@ -15,6 +15,8 @@
                              run in order; with DDS failing to start mposd runs on unchanged
 Usage: test_cell.py BIN_DIR CASE ARGS...
 """
+import csv
+import json
 import os
 import subprocess
 import sys
@@ -102,14 +104,13 @@ def failure(bin_dir, tmp, port):
     try:
         out, t = cell.train()
         check(t.get("activated"), "training XYZ activated")
-        model = __import__("json").loads(cell.mpos("model").stdout)
+        model = json.loads(cell.mpos("model").stdout)
         blind = {v["dropped"][0]: v.get("blind_dof") for v in model["without"]
                  if not v["observable"]}
         check("s4" not in blind and "s1" not in blind,
               f"the drop models without s1 and without s4 see X, Y, Z (blind: {blind})")
 
         # The daemon's drop model is the J `mpos solve --drop` gives on the same trace.
-        import json
         solved = os.path.join(tmp, "without_s4.json")
         subprocess.run([f"{bin_dir}/mpos", "solve", "--trace", model["source_trace"], "--drop",
                         "s4", "--out", solved], check=True, capture_output=True)
@@ -169,8 +170,6 @@ def telemetry(bin_dir, tmp, port):
     """A subscriber in another process (`mpos record`) gets every cycle of a positioning run, in
     order, while another one has stalled (reliable, keep-all, never taking); with DDS failing to
     start, mposd runs on unchanged."""
-    import csv
-    import subprocess
     cell = Cell(bin_dir, tmp, cycle_ms=12, mode="absolute", port=int(port),
                 training_dofs=("X", "Y", "Z"))
     cell.start()

@@ -39,8 +39,6 @@ class Controller {
   PoseVector increment(const PoseVector& delta_r, const PoseVector& commanded,
                        const LoopParams& p) noexcept;
 
-  // The predictor's estimate of how much of `commanded` the robot has carried out.
-  const PoseVector& predicted_response() const noexcept { return response_; }
   // What has been commanded but, by the response model, not carried out yet (either kind of
   // controller): the robot is still moving while this is not small.
   const PoseVector& in_flight() const noexcept { return in_flight_; }
