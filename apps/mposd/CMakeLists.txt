@@ -11,6 +11,8 @@ add_library(mposd_core STATIC
   daemon_models.cpp
   daemon_telemetry.cpp
   daemon_config.cpp
+  fault_text.cpp
+  log_throttle.cpp
   telemetry_bridge.cpp
   training_session.cpp
   yaml_reader.cpp)
@@ -24,5 +26,6 @@ add_executable(mposd main.cpp)
 target_link_libraries(mposd PRIVATE mposd_core CLI11::CLI11 mpos_warnings)
 
 if(MPOS_BUILD_TESTS)
-  mpos_add_gtest(mposd_tests tests/test_daemon_config.cpp LIBS mposd_core)
+  mpos_add_gtest(mposd_tests tests/test_daemon_config.cpp tests/test_log_throttle.cpp
+    tests/test_fault_text.cpp LIBS mposd_core)
 endif()

@@ -58,13 +58,20 @@ const char* event_name(rt::RtEvent::Kind k) {
       return "model switch";
     case rt::RtEvent::Kind::kState:
       return "state";
+    case rt::RtEvent::Kind::kBadValue:
+      return "unusable value";
+    case rt::RtEvent::Kind::kResumed:
+      return "robot back";
   }
   return "event";
 }
 
 }  // namespace
 
-Daemon::Daemon(config::DaemonConfig cfg) : cfg_(std::move(cfg)) {
+Daemon::Daemon(config::DaemonConfig cfg)
+    : cfg_(std::move(cfg)), log_throttle_([](const std::string& line) {
+        std::cerr << "mposd: " << line << "\n";
+      }) {
   rt::RtProcessSettings proc;
   proc.lock_memory = cfg_.rt.lock_memory;
   proc.hold_cpu_dma_latency = cfg_.rt.cpu_dma_latency;
@@ -115,8 +122,17 @@ Daemon::Daemon(config::DaemonConfig cfg) : cfg_(std::move(cfg)) {
   for (Dof d : cfg_.robot.dofs) {
     pc.rsi.dof_mask = static_cast<std::uint8_t>(pc.rsi.dof_mask | (1U << static_cast<unsigned>(d)));
   }
+  pc.rsi.holdon = cfg_.robot.holdon;
+  pc.rsi.robot_port = static_cast<std::uint16_t>(cfg_.robot.robot_port);
+  // The RSI stage holds every limit again, as the robot will see it (answer_governor.hpp).
   pc.rsi.max_step_mm = cfg_.limits.max_step_mm;
   pc.rsi.max_step_deg = cfg_.limits.max_step_deg;
+  pc.rsi.max_speed_mm_s = cfg_.controller.max_speed_mm_s;
+  pc.rsi.max_speed_deg_s = cfg_.controller.max_speed_deg_s;
+  pc.rsi.max_rate_mm_s = cfg_.limits.max_rate_mm_s;
+  pc.rsi.max_rate_deg_s = cfg_.limits.max_rate_deg_s;
+  pc.rsi.max_offset_mm = cfg_.limits.max_offset_mm;
+  pc.rsi.max_offset_deg = cfg_.limits.max_offset_deg;
   pc.rsi.silence_cycles = cfg_.robot.silence_cycles;
   pc.rsi.status_output = output_index(lc.output_tags, cfg_.robot.status_tag);
   pc.rsi.done_output = output_index(lc.output_tags, cfg_.robot.done_tag);
@@ -178,6 +194,9 @@ std::string Daemon::status_json() {
   j["state"] = rt::to_string(cmd.state);
   j["fault"] = rt::to_string(cmd.fault);
   j["fault_detail"] = cmd.fault_detail;
+  j["fault_text"] = cmd.fault == rt::FaultCode::kNone
+                        ? std::string()
+                        : fault_text(cmd.fault, cmd.fault_detail, fault_context());
   j["robot_connected"] = pipeline_->link_connected();
   j["model"] = model_path_;
   j["model_version"] = model_version_;
@@ -218,6 +237,17 @@ std::string Daemon::status_json() {
   }
   j["delta_r"] = dr;
   j["offset"] = offset;
+  // What the robot holds, as its own Delay.D confirms, before the answer to packet `ipoc`:
+  // the robot's sum of the answers it took is exactly this (in 0.0001 steps).
+  nlohmann::json held;
+  for (std::size_t d = 0; d < kMaxDofs; ++d) {
+    held[std::string(kDofNames[d])] = cmd.robot_applied[static_cast<Eigen::Index>(d)];
+  }
+  j["robot"] = {{"applied", held},
+                {"at_ipoc", cmd.ipoc},
+                {"link_fault", rt::to_string(cmd.link_fault)},
+                {"period_ms", static_cast<double>(c.period_ns.load()) * 1e-6},
+                {"delay", c.delay.load()}};
   nlohmann::json signals = nlohmann::json::array();
   for (std::size_t i = 0; i < cfg_.signals.size(); ++i) {
     signals.push_back({{"name", cfg_.signals[i].name},
@@ -234,7 +264,12 @@ std::string Daemon::status_json() {
                    {"send_errors", c.send_errors.load()},
                    {"restarts", c.restarts.load()},
                    {"stale_packets", c.stale.load()},
+                   {"duplicate_packets", c.duplicates.load()},
+                   {"out_of_sequence_packets", c.out_of_sequence.load()},
+                   {"opening_packets", c.opening.load()},
+                   {"bad_value_packets", c.bad_values.load()},
                    {"silences", c.silences.load()},
+                   {"resumed", c.resumed.load()},
                    {"ring_drops", pipeline_->ring_drops()},
                    {"training_drops", pipeline_->training_drops()},
                    {"telemetry_drops", telemetry_->drops(*pipeline_)},
@@ -301,6 +336,15 @@ std::string Daemon::variant_name(std::uint32_t variant) const {
 }
 
 void Daemon::log_events() {
+  const auto invalid_tags = [this](std::uint64_t mask) {
+    std::string names;
+    for (std::size_t i = 0; i < cfg_.robot.input_tags.size(); ++i) {
+      if ((mask >> i) & 1U) {
+        names += (names.empty() ? "" : ", ") + cfg_.robot.input_tags[i];
+      }
+    }
+    return names.empty() ? std::string("none") : names;
+  };
   rt::RtEvent e;
   while (pipeline_->pop_event(e)) {
     nlohmann::json h = {{"ipoc", e.value}, {"t_ns", e.at_ns}};
@@ -318,26 +362,36 @@ void Daemon::log_events() {
         f.ipoc = e.value;
         f.code = e.code;
         f.detail = e.detail_index;
-        f.text = std::string("fault ") + rt::to_string(code);
-        if (code == rt::FaultCode::kUnobservable) {
-          f.text += ": the remaining signals cannot see " +
-                    std::string(dof_name(static_cast<Dof>(e.detail_index)));
-        }
+        f.text = "fault " + fault_text(code, e.detail_index, fault_context());
         telemetry_->publish(f);
-        std::cerr << "mposd: IPOC " << e.value << ": fault " << rt::to_string(code);
+        std::cerr << "mposd: IPOC " << e.value << ": " << f.text << "\n";
         h["event"] = "fault";
         h["fault"] = rt::to_string(code);
+        h["text"] = f.text;
         if (code == rt::FaultCode::kUnobservable) {
-          const std::string dof(dof_name(static_cast<Dof>(e.detail_index)));
-          std::cerr << ": the remaining signals cannot see " << dof;
-          h["dof"] = dof;
+          h["dof"] = std::string(dof_name(static_cast<Dof>(e.detail_index)));
         } else {
-          std::cerr << " (" << e.detail_index << ")";
           h["detail"] = e.detail_index;
         }
-        std::cerr << "\n";
         break;
       }
+      case rt::RtEvent::Kind::kMalformed:
+        log_throttle_.event(LogThrottle::kMalformed, e.at_ns,
+                            std::string("malformed robot datagram: ") + e.detail,
+                            "malformed robot datagrams");
+        continue;
+      case rt::RtEvent::Kind::kSendFailed:
+        log_throttle_.event(LogThrottle::kSendFailed, e.at_ns,
+                            "answer to IPOC " + std::to_string(e.value) + " not sent: " + e.detail,
+                            "answers not sent");
+        continue;
+      case rt::RtEvent::Kind::kBadValue:
+        log_throttle_.event(LogThrottle::kBadValue, e.at_ns,
+                            "IPOC " + std::to_string(e.value) + ": a value in the robot's packet " +
+                                "is not a number (" + e.detail + "; input tags " +
+                                invalid_tags(e.mask) + "): only it is dropped",
+                            "robot packets with an unusable value");
+        continue;
       case rt::RtEvent::Kind::kState: {
         const auto state = static_cast<rt::LoopState>(e.code);
         std::cerr << "mposd: IPOC " << e.value << ": " << rt::to_string(state) << "\n";
@@ -358,6 +412,11 @@ void Daemon::log_events() {
       history_.pop_front();
     }
   }
+  log_throttle_.flush(monotonic_ns());
+}
+
+FaultContext Daemon::fault_context() const {
+  return {pipeline_->link_counters().period_ns.load(), cfg_.robot.cycle_ms};
 }
 
 int Daemon::run(const std::atomic<bool>& stop) {

@@ -13,6 +13,8 @@
 
 #include "control_socket.hpp"
 #include "daemon_config.hpp"
+#include "fault_text.hpp"
+#include "log_throttle.hpp"
 #include "mpos/replay/trace_replay_source.hpp"
 #include "mpos/rsi/udp_rsi_link.hpp"
 #include "mpos/rt/pipeline.hpp"
@@ -58,6 +60,7 @@ class Daemon {
   void publish_telemetry();
   telemetry::StatusRecord status_record();
   std::string variant_name(std::uint32_t variant) const;
+  FaultContext fault_context() const;
 
   config::DaemonConfig cfg_;
   rt::RtReport process_report_;
@@ -82,6 +85,7 @@ class Daemon {
   std::array<rt::LatencySnapshot, 3> latency_before_{};  // for statistics per period
   std::int64_t latency_before_ns_ = 0;
   std::deque<nlohmann::json> history_;  // recent model switches and faults, with their IPOC
+  LogThrottle log_throttle_;
   bool shutdown_requested_ = false;
 };
 

@@ -46,7 +46,9 @@ telemetry::StatusRecord Daemon::status_record() {
   s.state_name = rt::to_string(cmd.state);
   s.fault = static_cast<std::uint8_t>(cmd.fault);
   s.fault_detail = cmd.fault_detail;
-  s.fault_text = rt::to_string(cmd.fault);
+  s.fault_text = cmd.fault == rt::FaultCode::kNone
+                     ? std::string(rt::to_string(cmd.fault))
+                     : fault_text(cmd.fault, cmd.fault_detail, fault_context());
   s.model_id = model_path_;
   s.model_version = static_cast<std::uint32_t>(model_version_);
   if (active_) {

@@ -2,12 +2,16 @@
 # answer (IPOC echo, correction modes, link bookkeeping). No threads here: see the pipeline.
 add_library(mpos_rt_stages
   src/acquisition_stage.cpp
+  src/answer_governor.cpp
   src/compute_stage.cpp
   src/controller.cpp
   src/correction.cpp
   src/loop_hooks.cpp
+  src/packet_period.cpp
   src/pipeline.cpp
-  src/rsi_answer.cpp)
+  src/robot_books.cpp
+  src/rsi_answer.cpp
+  src/rsi_session.cpp)
 target_include_directories(mpos_rt_stages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mpos_rt_stages PUBLIC mpos_hal mpos_rt PRIVATE mpos_warnings)
 
@@ -17,5 +21,6 @@ if(MPOS_BUILD_TESTS)
     tests/test_compute_stage.cpp
     tests/test_controller.cpp
     tests/test_rsi_answer.cpp
+    tests/test_rsi_session.cpp
     LIBS mpos_rt_stages)
 endif()

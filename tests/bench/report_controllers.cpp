@@ -54,7 +54,8 @@ struct Loop {
     in.ipoc = ipoc;
     in.has_pose = true;
     in.pose = cell.reported_pose();
-    stage.robot_input(in);
+    // The robot holds what it was sent last cycle: every answer is taken here.
+    stage.robot_input(in, rt::RobotLinkState{stage.last().offset, rt::LinkFault::kNone, true});
     const rt::CorrectionCommand& cmd = stage.step(model, frame, now_ns);
     cell.step(cmd.offset, cycle_s);
     now_ns += static_cast<std::int64_t>(cycle_s * 1e9);
@@ -64,7 +65,7 @@ struct Loop {
   // The robot program moves to the nominal pose; RSI starts a new session.
   void home() {
     cell.home();
-    stage.link_reset(++session, false);
+    stage.link_reset(++session, false, mpos::PoseVector::Zero());
   }
 };
 

@@ -6,11 +6,40 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 
 namespace mpos::net {
+
+namespace {
+
+std::int64_t clock_ns(clockid_t clock) noexcept {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// The kernel's arrival stamp (CLOCK_REALTIME) moved onto CLOCK_MONOTONIC; the time of the read
+// when there is none.
+std::int64_t arrival_monotonic_ns(msghdr& msg) noexcept {
+  const std::int64_t now = clock_ns(CLOCK_MONOTONIC);
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+      timespec stamp{};
+      std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+      const std::int64_t age = clock_ns(CLOCK_REALTIME) -
+                               (static_cast<std::int64_t>(stamp.tv_sec) * 1'000'000'000 +
+                                stamp.tv_nsec);
+      return age >= 0 ? now - age : now;  // a clock step backwards: no better time than now
+    }
+  }
+  return now;
+}
+
+}  // namespace
 
 std::string Endpoint::to_string() const {
   char text[INET_ADDRSTRLEN] = {};
@@ -39,6 +68,10 @@ UdpSocket::UdpSocket(const Endpoint& local) {
   // Room for bursts while a thread is briefly preempted.
   const int buffer = 1 << 20;
   ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &buffer, sizeof buffer);
+  // The kernel stamps each datagram's arrival: how long the robot was silent is then known
+  // however late this process got round to reading.
+  const int on = 1;
+  ::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&local.addr), sizeof local.addr) != 0) {
     const int err = errno;
     ::close(fd_);
@@ -54,7 +87,7 @@ UdpSocket::~UdpSocket() {
 }
 
 RecvStatus UdpSocket::receive(char* buffer, std::size_t capacity, std::size_t& size, Endpoint& from,
-                              std::int64_t timeout_ns) noexcept {
+                              std::int64_t timeout_ns, std::int64_t* arrival_ns) noexcept {
   if (timeout_ns > 0) {
     pollfd p{fd_, POLLIN, 0};
     const timespec ts{static_cast<time_t>(timeout_ns / 1'000'000'000),
@@ -67,12 +100,22 @@ RecvStatus UdpSocket::receive(char* buffer, std::size_t capacity, std::size_t& s
       return RecvStatus::kError;
     }
   }
-  socklen_t len = sizeof from.addr;
-  const ssize_t n = ::recvfrom(fd_, buffer, capacity, MSG_DONTWAIT | MSG_TRUNC,
-                               reinterpret_cast<sockaddr*>(&from.addr), &len);
+  iovec iov{buffer, capacity};
+  alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec))> control{};
+  msghdr msg{};
+  msg.msg_name = &from.addr;
+  msg.msg_namelen = sizeof from.addr;
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control.data();
+  msg.msg_controllen = control.size();
+  const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT | MSG_TRUNC);
   if (n < 0) {
     return (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) ? RecvStatus::kNothing
                                                                        : RecvStatus::kError;
+  }
+  if (arrival_ns != nullptr) {
+    *arrival_ns = arrival_monotonic_ns(msg);
   }
   size = std::min(static_cast<std::size_t>(n), capacity);
   return static_cast<std::size_t>(n) > capacity ? RecvStatus::kTruncated : RecvStatus::kData;

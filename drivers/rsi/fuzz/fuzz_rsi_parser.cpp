@@ -77,6 +77,13 @@ void check_robot_packet(std::string_view text) {
   require(!p.ipoc_only || (!p.has_rist && !p.has_rsol && !p.has_aipos && !p.has_aspos &&
                            !p.has_delay && p.tag_present == 0),
           "an IPOC-only packet carries nothing else");
+  require((p.tag_present & p.tag_invalid) == 0, "a tag is present or invalid, not both");
+  require(!(p.has_rist && p.rist_invalid) && !(p.has_delay && p.delay_invalid),
+          "a group is present or invalid, not both");
+  require((p.value_problem == ParseResult::ok) ==
+              (p.tag_invalid == 0 && !p.rist_invalid && !p.rsol_invalid && !p.aipos_invalid &&
+               !p.aspos_invalid && !p.delay_invalid),
+          "a value problem is named exactly when something is invalid");
   require(p.type.length <= mpos::rsi::kMaxTypeLength && p.type.text[p.type.length] == '\0',
           "Type is cut and terminated");
   for (std::size_t i = 0; i < 6; ++i) {

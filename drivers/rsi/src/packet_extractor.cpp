@@ -70,6 +70,34 @@ class Extractor final : public XmlHandler {
 
   std::size_t child_elements() const { return child_elements_; }
 
+  // After the walk: invalid tags and groups are not present, say so, and hold zeros rather
+  // than whatever part of them was read.
+  void finish() {
+    *fields_.tag_present &= ~tags_invalid_;
+    if (fields_.tag_invalid != nullptr) {
+      *fields_.tag_invalid = tags_invalid_;
+    }
+    for (std::size_t t = 0; t < tags_.size(); ++t) {
+      if ((tags_invalid_ & bit(t)) != 0) {
+        fields_.tag_values[t] = 0.0;
+      }
+    }
+    for (std::size_t g = 0; g < fields_.groups.size(); ++g) {
+      const FieldGroup& group = fields_.groups[g];
+      if ((groups_invalid_ & bit(g)) != 0) {
+        *group.present = false;
+        std::fill(group.reals.begin(), group.reals.end(), 0.0);
+        std::fill(group.integers.begin(), group.integers.end(), 0);
+        if (group.invalid != nullptr) {
+          *group.invalid = true;
+        }
+      }
+    }
+    if (fields_.value_problem != nullptr) {
+      *fields_.value_problem = value_problem_;
+    }
+  }
+
  private:
   bool wants_text() const { return in_ipoc_ || text_tag_ < kMaxTags; }
 
@@ -77,6 +105,26 @@ class Extractor final : public XmlHandler {
     if (value_error_ == ParseResult::ok) {
       value_error_ = problem;
     }
+  }
+
+  // A problem with one tag's or one group's value: only that value is lost when the caller
+  // asked for it, else the datagram is refused.
+  void note_value(ParseResult problem) {
+    if (!fields_.values_invalidate_only) {
+      note(problem);
+    } else if (value_problem_ == ParseResult::ok) {
+      value_problem_ = problem;
+    }
+  }
+
+  void invalidate_tag(std::size_t t, ParseResult problem) {
+    tags_invalid_ |= bit(t);
+    note_value(problem);
+  }
+
+  void invalidate_group(ParseResult problem) {
+    groups_invalid_ |= bit(current_group_);
+    note_value(problem);
   }
 
   void begin_child(std::string_view name) {
@@ -95,11 +143,12 @@ class Extractor final : public XmlHandler {
     }
     for (std::size_t g = 0; g < fields_.groups.size(); ++g) {
       if (same_text(fields_.groups[g].element, name)) {
+        group_ = &fields_.groups[g];
+        current_group_ = g;
         if ((groups_seen_ & bit(g)) != 0) {
-          note(ParseResult::malformed);
+          invalidate_group(ParseResult::malformed);  // which of the two would be right?
         }
         groups_seen_ |= bit(g);
-        group_ = &fields_.groups[g];
       }
     }
     for (std::size_t t = 0; t < tags_.size(); ++t) {
@@ -151,7 +200,7 @@ class Extractor final : public XmlHandler {
     if (r == ParseResult::ok) {
       group_seen_ |= bit(index);
     } else {
-      note(r);
+      invalidate_group(r);
     }
   }
 
@@ -166,22 +215,21 @@ class Extractor final : public XmlHandler {
   void store_tag(std::size_t t, std::string_view value) {
     std::uint32_t& present = *fields_.tag_present;
     if ((present & bit(t)) != 0) {
-      note(ParseResult::malformed);  // the tag's element came twice
+      invalidate_tag(t, ParseResult::malformed);  // the tag's element came twice
       return;
     }
+    present |= bit(t);  // taken back in finish() if the value is bad
     if (const ParseResult r = parse_real(value, fields_.tag_values[t]); r != ParseResult::ok) {
-      note(r);
-      return;
+      invalidate_tag(t, r);
     }
-    present |= bit(t);
   }
 
   void end_child() {
     if (group_ != nullptr) {
       if (group_seen_ == bit(group_->attributes.size()) - 1) {
         *group_->present = true;
-      } else {
-        note(ParseResult::malformed);  // e.g. RIst without C: a pose mpos cannot use
+      } else if ((groups_invalid_ & bit(current_group_)) == 0) {
+        invalidate_group(ParseResult::malformed);  // e.g. RIst without C: a pose mpos cannot use
       }
     }
     if (!wants_text()) {
@@ -189,7 +237,17 @@ class Extractor final : public XmlHandler {
     }
     // A value is one run of text: no child elements, nothing split by comments.
     if (text_has_children_ || text_runs_ != 1) {
-      note(ParseResult::not_numeric);
+      if (in_ipoc_) {
+        note(ParseResult::not_numeric);
+      }
+      if (text_tag_ < kMaxTags) {
+        if ((*fields_.tag_present & bit(text_tag_)) != 0) {
+          invalidate_tag(text_tag_, ParseResult::malformed);  // the tag's element came twice
+        } else {
+          *fields_.tag_present |= bit(text_tag_);
+          invalidate_tag(text_tag_, ParseResult::not_numeric);
+        }
+      }
       return;
     }
     if (in_ipoc_) {
@@ -208,6 +266,10 @@ class Extractor final : public XmlHandler {
   const TagSet& tags_;
   const PacketFields& fields_;
   ParseResult value_error_ = ParseResult::ok;
+  ParseResult value_problem_ = ParseResult::ok;  // the first tag or group value lost
+  std::uint32_t tags_invalid_ = 0;
+  std::uint32_t groups_invalid_ = 0;
+  std::size_t current_group_ = 0;  // index of group_ in fields_.groups
   std::size_t depth_ = 0;
   std::size_t child_elements_ = 0;
   std::size_t ipoc_elements_ = 0;
@@ -234,6 +296,7 @@ ParseResult extract_packet(std::string_view datagram, std::string_view root, con
     return r;
   }
   child_elements = extractor.child_elements();
+  extractor.finish();
   return extractor.result();
 }
 

@@ -22,6 +22,7 @@ struct FieldGroup {
   std::span<double> reals;
   std::span<std::int64_t> integers;
   bool* present;
+  bool* invalid = nullptr;  // with PacketFields::values_invalidate_only: sent but unusable
 };
 
 // Where the values go. tag_values and tag_present follow the TagSet's order.
@@ -31,6 +32,12 @@ struct PacketFields {
   std::uint32_t* tag_present;
   std::uint64_t* ipoc;
   RootType* type;
+  // Off: any bad value refuses the datagram. On: a bad value in a tag or field group (not a
+  // number, not finite, incomplete, sent twice) invalidates only that tag or group, and the
+  // first such problem goes to *value_problem; framing and IPOC must still be good.
+  bool values_invalidate_only = false;
+  std::uint32_t* tag_invalid = nullptr;
+  ParseResult* value_problem = nullptr;
 };
 
 // Parses `datagram` with root `root` (size already checked). On ok, every group's `present`

@@ -17,13 +17,16 @@ ParseResult parse_robot_packet(std::string_view datagram, const TagSet& input_ta
     return ParseResult::oversized;
   }
   const std::array<detail::FieldGroup, 5> groups{{
-      {"RIst", kDofNames, out.rist, {}, &out.has_rist},
-      {"RSol", kDofNames, out.rsol, {}, &out.has_rsol},
-      {"AIPos", kAxisNames, out.aipos, {}, &out.has_aipos},
-      {"ASPos", kAxisNames, out.aspos, {}, &out.has_aspos},
-      {"Delay", kDelayNames, {}, {&out.delay, 1}, &out.has_delay},
+      {"RIst", kDofNames, out.rist, {}, &out.has_rist, &out.rist_invalid},
+      {"RSol", kDofNames, out.rsol, {}, &out.has_rsol, &out.rsol_invalid},
+      {"AIPos", kAxisNames, out.aipos, {}, &out.has_aipos, &out.aipos_invalid},
+      {"ASPos", kAxisNames, out.aspos, {}, &out.has_aspos, &out.aspos_invalid},
+      {"Delay", kDelayNames, {}, {&out.delay, 1}, &out.has_delay, &out.delay_invalid},
   }};
-  const detail::PacketFields fields{groups, out.tag_values, &out.tag_present, &out.ipoc, &out.type};
+  detail::PacketFields fields{groups, out.tag_values, &out.tag_present, &out.ipoc, &out.type};
+  fields.values_invalidate_only = true;
+  fields.tag_invalid = &out.tag_invalid;
+  fields.value_problem = &out.value_problem;
   std::size_t children = 0;
   const ParseResult result = detail::extract_packet(datagram, "Rob", input_tags, fields, children);
   if (result != ParseResult::ok) {

@@ -61,24 +61,59 @@ TEST(RsiMalformedPackets, ReportsAMissingIpoc) {
   EXPECT_EQ(parse(R"(<Rob IPOC="1"></Rob>)"), ParseResult::missing_ipoc);
 }
 
-TEST(RsiMalformedPackets, ReportsValuesThatAreNotNumbers) {
-  EXPECT_EQ(parse(with(R"(<RIst X="abc" Y="2" Z="3" A="4" B="5" C="6"/>)")),
-            ParseResult::not_numeric);
-  EXPECT_EQ(parse(with(R"(<RIst X="1,5" Y="2" Z="3" A="4" B="5" C="6"/>)")),
-            ParseResult::not_numeric);
-  EXPECT_EQ(parse(with(R"(<AIPos A1="1" A2="2" A3="3" A4="4" A5="5" A6=""/>)")),
-            ParseResult::not_numeric);
-  EXPECT_EQ(parse(with(R"(<ASPos A1="0x10" A2="2" A3="3" A4="4" A5="5" A6="6"/>)")),
-            ParseResult::not_numeric);
-  EXPECT_EQ(parse(with(R"(<RSol X="+-1" Y="2" Z="3" A="4" B="5" C="6"/>)")),
-            ParseResult::not_numeric);
-  EXPECT_EQ(parse(with(R"(<RSol X="1 2" Y="2" Z="3" A="4" B="5" C="6"/>)")),
-            ParseResult::not_numeric);
-  EXPECT_EQ(parse(with(R"(<Delay D="1.5"/>)")), ParseResult::not_numeric);
-  EXPECT_EQ(parse(with(R"(<Digout o1="on"/>)")), ParseResult::not_numeric);
-  EXPECT_EQ(parse(with(R"(<DiL>five</DiL>)")), ParseResult::not_numeric);
-  EXPECT_EQ(parse(with(R"(<DiL/>)")), ParseResult::not_numeric);
-  EXPECT_EQ(parse(with(R"(<DiL>&#53;</DiL>)")), ParseResult::not_numeric);  // not decoded
+// A bad value in a tag or a field group: the packet is still ok (its framing and IPOC are
+// good, so it is answered), only that value is marked invalid, with the reason.
+RobotPacket with_bad_value(std::string_view inside, ParseResult problem) {
+  RobotPacket p;
+  EXPECT_EQ(parse_robot_packet(with(inside), kTags, p), ParseResult::ok) << inside;
+  EXPECT_EQ(p.value_problem, problem) << inside;
+  EXPECT_EQ(p.ipoc, 1U) << inside;
+  return p;
+}
+
+TEST(RsiMalformedPackets, ABadValueInvalidatesOnlyItself) {
+  EXPECT_TRUE(
+      with_bad_value(R"(<RIst X="abc" Y="2" Z="3" A="4" B="5" C="6"/>)", ParseResult::not_numeric)
+          .rist_invalid);
+  EXPECT_TRUE(
+      with_bad_value(R"(<RIst X="1,5" Y="2" Z="3" A="4" B="5" C="6"/>)", ParseResult::not_numeric)
+          .rist_invalid);
+  EXPECT_TRUE(with_bad_value(R"(<AIPos A1="1" A2="2" A3="3" A4="4" A5="5" A6=""/>)",
+                             ParseResult::not_numeric)
+                  .aipos_invalid);
+  EXPECT_TRUE(with_bad_value(R"(<ASPos A1="0x10" A2="2" A3="3" A4="4" A5="5" A6="6"/>)",
+                             ParseResult::not_numeric)
+                  .aspos_invalid);
+  EXPECT_TRUE(
+      with_bad_value(R"(<RSol X="+-1" Y="2" Z="3" A="4" B="5" C="6"/>)", ParseResult::not_numeric)
+          .rsol_invalid);
+  EXPECT_TRUE(
+      with_bad_value(R"(<RSol X="1 2" Y="2" Z="3" A="4" B="5" C="6"/>)", ParseResult::not_numeric)
+          .rsol_invalid);
+  const RobotPacket delay = with_bad_value(R"(<Delay D="1.5"/>)", ParseResult::not_numeric);
+  EXPECT_TRUE(delay.delay_invalid);
+  EXPECT_FALSE(delay.has_delay);
+  const RobotPacket digout =
+      with_bad_value(R"(<Digout o1="on" o2="7"/>)", ParseResult::not_numeric);
+  EXPECT_EQ(digout.tag_invalid, 1U);  // o1 only
+  EXPECT_EQ(digout.tag_present, 2U);  // o2 still read
+  EXPECT_EQ(digout.tag_values[1], 7.0);
+  EXPECT_EQ(with_bad_value(R"(<DiL>five</DiL>)", ParseResult::not_numeric).tag_invalid, 4U);
+  EXPECT_EQ(with_bad_value(R"(<DiL/>)", ParseResult::not_numeric).tag_invalid, 4U);
+  EXPECT_EQ(with_bad_value(R"(<DiL>&#53;</DiL>)", ParseResult::not_numeric).tag_invalid, 4U);
+  EXPECT_EQ(with_bad_value(R"(<DiL>1</DiL><DiL>2</DiL>)", ParseResult::malformed).tag_invalid, 4U);
+  const RobotPacket cut = with_bad_value(R"(<RIst X="1" Y="2" Z="3" A="4" B="5"/>)",
+                                         ParseResult::malformed);  // no C: not a usable pose
+  EXPECT_TRUE(cut.rist_invalid);
+  EXPECT_FALSE(cut.has_rist);
+  const RobotPacket twice = with_bad_value(
+      R"(<RIst X="1" Y="2" Z="3" A="4" B="5" C="6"/><RIst X="1" Y="2" Z="3" A="4" B="5" C="6"/>)",
+      ParseResult::malformed);
+  EXPECT_TRUE(twice.rist_invalid);
+  EXPECT_FALSE(twice.has_rist);
+}
+
+TEST(RsiMalformedPackets, RefusesAnIpocThatIsNotAnUnsignedNumber) {
   for (const char* ipoc :
        {"12a", "-1", "1.5", "1e3", "", " ", "18446744073709551616", "+", "0x10", "1 2"}) {
     EXPECT_EQ(parse("<Rob><IPOC>" + std::string(ipoc) + "</IPOC></Rob>"), ParseResult::not_numeric)
@@ -87,20 +122,23 @@ TEST(RsiMalformedPackets, ReportsValuesThatAreNotNumbers) {
   EXPECT_EQ(parse("<Rob><IPOC/></Rob>"), ParseResult::not_numeric);
   EXPECT_EQ(parse("<Rob><IPOC>12<!-- split -->34</IPOC></Rob>"), ParseResult::not_numeric);
   EXPECT_EQ(parse("<Rob><IPOC>12<b/></IPOC></Rob>"), ParseResult::not_numeric);
+  EXPECT_EQ(parse("<Rob><IPOC>1</IPOC><IPOC>2</IPOC></Rob>"), ParseResult::malformed);
 }
 
-TEST(RsiMalformedPackets, ReportsNanAndInfinity) {
+TEST(RsiMalformedPackets, MarksNanAndInfinityInvalid) {
   for (const char* value :
        {"nan", "NaN", "-nan", "inf", "-inf", "+inf", "Infinity", "1e999", "-1e400"}) {
-    EXPECT_EQ(parse(with("<RIst X=\"" + std::string(value) +
-                         "\" Y=\"2\" Z=\"3\" A=\"4\" B=\"5\" C=\"6\"/>")),
-              ParseResult::non_finite)
-        << value;
+    const RobotPacket p = with_bad_value(
+        "<RIst X=\"" + std::string(value) + "\" Y=\"2\" Z=\"3\" A=\"4\" B=\"5\" C=\"6\"/>",
+        ParseResult::non_finite);
+    EXPECT_TRUE(p.rist_invalid) << value;
+    EXPECT_FALSE(p.has_rist) << value;
   }
-  EXPECT_EQ(parse(with(R"(<Digout o2="nan"/>)")), ParseResult::non_finite);
-  EXPECT_EQ(parse(with(R"(<DiL>inf</DiL>)")), ParseResult::non_finite);
+  EXPECT_EQ(with_bad_value(R"(<Digout o2="nan"/>)", ParseResult::non_finite).tag_invalid, 2U);
+  EXPECT_EQ(with_bad_value(R"(<DiL>inf</DiL>)", ParseResult::non_finite).tag_invalid, 4U);
   // Not needed, so not checked.
-  EXPECT_EQ(parse(with(R"(<Digout o3="nan"/><Other>inf</Other>)")), ParseResult::ok);
+  EXPECT_EQ(with_bad_value(R"(<Digout o3="nan"/><Other>inf</Other>)", ParseResult::ok).tag_invalid,
+            0U);
 }
 
 TEST(RsiMalformedPackets, ReportsDuplicateAttributes) {
@@ -180,16 +218,17 @@ TEST(RsiMalformedPackets, RefusesJunkAroundTheRoot) {
   EXPECT_EQ(parse(good + "<"), ParseResult::truncated);
 }
 
-TEST(RsiMalformedPackets, RefusesIncompleteOrRepeatedElementsMposReads) {
-  EXPECT_EQ(parse(with(R"(<RIst X="1" Y="2" Z="3" A="4" B="5"/>)")), ParseResult::malformed);
-  EXPECT_EQ(parse(with(R"(<AIPos A1="1"/>)")), ParseResult::malformed);
-  EXPECT_EQ(parse(with(R"(<Delay/>)")), ParseResult::malformed);
-  const std::string rist = R"(<RIst X="1" Y="2" Z="3" A="4" B="5" C="6"/>)";
-  EXPECT_EQ(parse(with(rist + rist)), ParseResult::malformed);
+TEST(RsiMalformedPackets, IncompleteOrRepeatedElementsInvalidateOnlyThemselves) {
+  EXPECT_TRUE(with_bad_value(R"(<AIPos A1="1"/>)", ParseResult::malformed).aipos_invalid);
+  EXPECT_TRUE(with_bad_value(R"(<Delay/>)", ParseResult::malformed).delay_invalid);
+  EXPECT_TRUE(
+      with_bad_value(R"(<Delay D="1"/><Delay D="2"/>)", ParseResult::malformed).delay_invalid);
+  EXPECT_EQ(
+      with_bad_value(R"(<Digout o1="1"/><Digout o1="1"/>)", ParseResult::malformed).tag_invalid,
+      1U);
+  EXPECT_EQ(with_bad_value(R"(<Digout o1="1"/><Digout o2="1"/>)", ParseResult::ok).tag_present, 3U);
+  // Which IPOC would be echoed? That packet cannot be answered.
   EXPECT_EQ(parse("<Rob><IPOC>1</IPOC><IPOC>1</IPOC></Rob>"), ParseResult::malformed);
-  EXPECT_EQ(parse(with("<DiL>1</DiL><DiL>1</DiL>")), ParseResult::malformed);
-  EXPECT_EQ(parse(with(R"(<Digout o1="1"/><Digout o1="1"/>)")), ParseResult::malformed);
-  EXPECT_EQ(parse(with(R"(<Digout o1="1"/><Digout o2="1"/>)")), ParseResult::ok);
 }
 
 TEST(RsiMalformedPackets, RefusesMoreAttributesThanTheLimit) {
@@ -201,14 +240,19 @@ TEST(RsiMalformedPackets, RefusesMoreAttributesThanTheLimit) {
   EXPECT_EQ(parse(with(many + " Cx=\"0\"/>")), ParseResult::malformed);
 }
 
-TEST(RsiMalformedPackets, ReportsStructureBeforeValuesAndValuesBeforeAMissingIpoc) {
+TEST(RsiMalformedPackets, ReportsStructureBeforeIpocAndValuesNeverRefuseAPacket) {
   EXPECT_EQ(parse(R"(<Rob><RIst X="abc" Y="2")"), ParseResult::truncated);
   EXPECT_EQ(parse(R"(<Rob><DiL>x</DiL><IPOC>1</IPOC></Rob><junk/>)"), ParseResult::malformed);
   EXPECT_EQ(parse(R"(<Rob><DiL>x</DiL><A a="1" a="2"/><IPOC>1</IPOC></Rob>)"),
             ParseResult::duplicate_attribute);
-  EXPECT_EQ(parse(R"(<Rob><DiL>x</DiL><Digout o1="nan"/><IPOC>1</IPOC></Rob>)"),
-            ParseResult::not_numeric);  // the first value problem
-  EXPECT_EQ(parse(R"(<Rob><DiL>x</DiL></Rob>)"), ParseResult::not_numeric);
+  RobotPacket p;
+  EXPECT_EQ(
+      parse_robot_packet(R"(<Rob><DiL>x</DiL><Digout o1="nan"/><IPOC>1</IPOC></Rob>)", kTags, p),
+      ParseResult::ok);
+  EXPECT_EQ(p.value_problem, ParseResult::not_numeric);  // the first value problem
+  EXPECT_EQ(p.tag_invalid, 5U);
+  EXPECT_EQ(parse(R"(<Rob><DiL>x</DiL></Rob>)"), ParseResult::missing_ipoc);
+  EXPECT_EQ(parse(R"(<Rob><DiL>x</DiL><IPOC>x</IPOC></Rob>)"), ParseResult::not_numeric);
 }
 
 TEST(RsiMalformedPackets, LeavesNoValuesBehindOnFailure) {

@@ -1,5 +1,7 @@
 #include "mpos/rsi/udp_rsi_link.hpp"
 
+#include <arpa/inet.h>
+
 #include <string_view>
 
 #include "mpos/hal/clock.hpp"
@@ -17,8 +19,11 @@ UdpRsiLink::UdpRsiLink(const UdpRsiLinkConfig& config)
 LinkEvent UdpRsiLink::receive(RobotInput& in, std::int64_t timeout_ns) noexcept {
   std::size_t size = 0;
   net::Endpoint from;
-  const net::RecvStatus st = socket_.receive(rx_.data(), rx_.size(), size, from, timeout_ns);
+  std::int64_t arrival = 0;
+  const net::RecvStatus st =
+      socket_.receive(rx_.data(), rx_.size(), size, from, timeout_ns, &arrival);
   const std::int64_t now = monotonic_ns();
+  in.arrival_ns = st == net::RecvStatus::kNothing ? now : arrival;
   if (st == net::RecvStatus::kNothing) {
     return LinkEvent::kTimeout;
   }
@@ -42,12 +47,21 @@ LinkEvent UdpRsiLink::receive(RobotInput& in, std::int64_t timeout_ns) noexcept 
   }
   in.ipoc = packet.ipoc;
   in.received_ns = now;
+  in.source_port = ntohs(from.addr.sin_port);
   in.ipoc_only = packet.ipoc_only;
   in.has_pose = packet.has_rist;
+  in.pose_invalid = packet.rist_invalid;
+  in.has_delay = packet.has_delay;
+  in.delay_invalid = packet.delay_invalid;
+  in.delay = packet.delay;
   for (std::size_t d = 0; d < 6; ++d) {
     in.pose[static_cast<Eigen::Index>(d)] = packet.rist[d];
   }
   in.tag_mask = packet.tag_present;
+  in.tag_invalid = packet.tag_invalid;
+  value_problem_ = packet.value_problem == ParseResult::ok
+                       ? nullptr
+                       : to_string(packet.value_problem).data();  // string literals
   for (std::size_t i = 0; i < kMaxRobotTags && i < kMaxTags; ++i) {
     in.tags[i] = packet.tag_values[i];
   }

@@ -36,18 +36,24 @@ void ComputeStage::request(LoopRequest r) noexcept {
   request(c);
 }
 
-void ComputeStage::robot_input(const RobotInput& in) noexcept {
+void ComputeStage::robot_input(const RobotInput& in, const RobotLinkState& link) noexcept {
   cmd_.ipoc = in.ipoc;
   has_robot_pose_ = in.has_pose;
   if (in.has_pose) {
     robot_pose_ = in.pose;
   }
+  link_ = link;
+  cmd_.robot_applied = link.applied;
+  cmd_.link_fault = link.fault;
 }
 
-void ComputeStage::link_reset(std::uint64_t link_session, bool robot_lost) noexcept {
+void ComputeStage::link_reset(std::uint64_t link_session, bool robot_lost,
+                              const PoseVector& applied) noexcept {
   const bool restart = cmd_.session != 0 && link_session != cmd_.session;
   cmd_.session = link_session;
-  cmd_.offset.setZero();
+  cmd_.offset = applied;
+  cmd_.robot_applied = applied;
+  link_.applied = applied;
   controller_.reset();
   // Motion cannot go on across a lost robot or a restarted RSI session; a first connection
   // keeps what was requested before it.
@@ -67,7 +73,8 @@ void ComputeStage::start(LoopRequest kind, const TrainingPlan& plan, std::int64_
     cmd_.state = LoopState::kIdle;
     return;
   }
-  // A new motion clears an old fault; the offset continues from where the robot is.
+  // A new motion clears an old fault; the offset continues from what the robot holds.
+  cmd_.offset = link_.applied;
   cmd_.state = kind == LoopRequest::kPosition ? LoopState::kPositioning
                : kind == LoopRequest::kTrack  ? LoopState::kTracking
                                               : LoopState::kTraining;
@@ -135,12 +142,14 @@ bool ComputeStage::converged(const ActiveModel& model) noexcept {
     return false;
   }
   // Besides the mean: no single sample far out (a motion sweeping through zero has a small
-  // mean too), and nothing still in flight to the robot (it would move on after "done").
+  // mean too), and nothing still in flight to the robot (it would move on after "done"):
+  // neither what the controller commanded lately nor what the RSI stage has not yet paced out.
   const PoseVector mean = held_sum_ / static_cast<double>(held_count_);
   for (std::uint32_t j = 0; j < model.dofs; ++j) {
     const auto d = static_cast<Eigen::Index>(model.dof[j]);
     const double tol = is_rotational(model.dof[j]) ? p.tolerance_deg : p.tolerance_mm;
-    if (std::abs(mean[d]) >= tol || std::abs(controller_.in_flight()[d]) >= tol) {
+    if (std::abs(mean[d]) >= tol || std::abs(controller_.in_flight()[d]) >= tol ||
+        std::abs(cmd_.offset[d] - link_.applied[d]) >= tol) {
       return false;
     }
     for (std::size_t i = 0; i < held_count_; ++i) {
@@ -285,6 +294,13 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
     }
   }
 
+  if (moving(cmd_.state) && link_.fault != LinkFault::kNone) {
+    fault(FaultCode::kRobotLink, static_cast<std::size_t>(link_.fault));
+    return cmd_;
+  }
+  if (moving(cmd_.state) && !link_.period_ready) {
+    return cmd_;  // a session just opened: hold until the robot's packet period is measured
+  }
   if (cmd_.state == LoopState::kTraining) {
     training_step(model, frame, now_ns);
     return cmd_;

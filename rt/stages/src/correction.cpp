@@ -44,6 +44,24 @@ const char* to_string(FaultCode f) {
       return "unobservable";
     case FaultCode::kNoRobotPose:
       return "no_robot_pose";
+    case FaultCode::kRobotLink:
+      return "robot_link";
+  }
+  return "unknown";
+}
+
+const char* to_string(LinkFault f) {
+  switch (f) {
+    case LinkFault::kNone:
+      return "none";
+    case LinkFault::kNoDelay:
+      return "no_delay";
+    case LinkFault::kDelayUnreadable:
+      return "delay_unreadable";
+    case LinkFault::kDelayInconsistent:
+      return "delay_inconsistent";
+    case LinkFault::kCycleMismatch:
+      return "cycle_mismatch";
   }
   return "unknown";
 }

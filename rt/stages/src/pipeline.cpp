@@ -40,8 +40,12 @@ void RsiTagSource::poll(std::int64_t /*now_ns*/, SignalFrame& frame) noexcept {
     const bool present = (in.tag_mask >> c.tag) & 1U;
     frame.values[static_cast<Eigen::Index>(c.frame_index)] = in.tags[c.tag];
     frame.sample_ns[c.frame_index] = in.received_ns;
-    // A configured tag missing from the packet: the robot's RSI config does not send it.
-    frame.state[c.frame_index] = present ? SignalState::kValid : SignalState::kSourceError;
+    // A tag sent but not a finite number invalidates that signal only. One missing from the
+    // packet: the robot's RSI config does not send it.
+    const bool invalid = (in.tag_invalid >> c.tag) & 1U;
+    frame.state[c.frame_index] = present   ? SignalState::kValid
+                                 : invalid ? SignalState::kNotFinite
+                                           : SignalState::kSourceError;
   }
 }
 
@@ -118,76 +122,106 @@ void Pipeline::event(RtEvent::Kind kind, std::uint64_t value, const char* detail
   events_.try_push(e);  // full: dropped and counted, never waited for
 }
 
+void Pipeline::wake_compute() noexcept {
+  compute_wake_.fetch_add(1, std::memory_order_release);
+  compute_wake_.notify_one();
+  compute_woken_ = true;
+}
+
+void Pipeline::on_robot_packet(const RobotInput& in) noexcept {
+  const PacketOutcome o = answerer_.on_packet(in, counters_);
+  if (!o.answer) {
+    return;  // another port of the robot's address: not the robot
+  }
+  if (in.tag_invalid != 0 || in.pose_invalid || in.delay_invalid) {
+    RtEvent e;
+    e.kind = RtEvent::Kind::kBadValue;
+    e.at_ns = in.received_ns;
+    e.value = in.ipoc;
+    e.mask = in.tag_invalid;
+    const char* problem = link_.last_value_problem();
+    e.detail = problem != nullptr ? problem : "";
+    events_.try_push(e);
+  }
+  RobotOutput& out = out_;
+  if (o.repeat) {
+    // The same IPOC again: the same answer, so whichever copy the controller takes, it applies
+    // that correction once.
+    out = last_out_;
+  } else {
+    drain_to_latest(commands_, latest_);
+    if (o.drives_loop) {
+      const std::uint64_t made = commands_made_.load(std::memory_order_acquire);
+      if (made == commands_seen_ && compute_woken_) {
+        compute_overruns_.fetch_add(1, std::memory_order_relaxed);
+      }
+      commands_seen_ = made;
+    }
+    answerer_.answer(in, o, latest_, out);
+  }
+  const bool sent = link_.reply(out);
+  const std::int64_t took = monotonic_ns() - in.received_ns;
+  if (sent) {
+    counters_.answers.fetch_add(1, std::memory_order_relaxed);
+  } else {
+    counters_.send_errors.fetch_add(1, std::memory_order_relaxed);
+    event(RtEvent::Kind::kSendFailed, in.ipoc, link_.last_problem());
+  }
+  answer_latency_.record(took);
+  if (took > config_.rsi.cycle_ns) {
+    counters_.late.fetch_add(1, std::memory_order_relaxed);
+  }
+  if (o.repeat) {
+    return;
+  }
+  cycle_.ipoc = in.ipoc;
+  cycle_.received_ns = in.received_ns;
+  cycle_.answered_ns = in.received_ns + took;
+  cycle_.correction_sent = out.correction;
+  cycle_.command = latest_;
+  cycles_.try_push(cycle_);  // full: dropped and counted; telemetry never holds us up
+  if (o.new_session && answerer_.session() > 1) {
+    event(RtEvent::Kind::kRestart, answerer_.session(), "new RSI session");
+  }
+  if (o.resumed) {
+    event(RtEvent::Kind::kResumed, in.ipoc, "the robot is back, in the same RSI session");
+  }
+  connected_.store(answerer_.connected(), std::memory_order_relaxed);
+  if (!o.drives_loop) {
+    return;  // answered with no new correction; it does not drive the loop
+  }
+  last_out_ = out;
+  RobotSample& sample = sample_;
+  sample.input = in;
+  sample.link_session = answerer_.session();
+  sample.new_session = o.new_session;
+  sample.robot_lost = false;
+  sample.applied = answerer_.applied();
+  sample.link_fault = answerer_.fault();
+  sample.period_ready = answerer_.period_ready();
+  robot_samples_.try_push(sample);
+  wake_compute();
+  if (forward_inputs_) {
+    to_acquisition_.try_push(in);
+  }
+}
+
 void Pipeline::rsi_loop() noexcept {
   const std::int64_t wait_ns = config_.rsi.cycle_ns;
   RobotInput in;
-  RobotOutput out;
-  CorrectionCommand latest;
-  RobotSample sample;
-  std::uint64_t commands_seen = 0;
-  const auto wake_compute = [this] {
-    compute_wake_.fetch_add(1, std::memory_order_release);
-    compute_wake_.notify_one();
-  };
   notify_loop_entry("rsi");
   while (!stop_.load(std::memory_order_relaxed)) {
     const LinkEvent ev = link_.receive(in, wait_ns);
+    // Silence is judged at the moment this datagram reached the host (or now, when none came):
+    // a stall of this thread does not make the robot look silent, and a datagram from anyone
+    // else does not make it look alive.
+    std::int64_t at = in.arrival_ns;
     switch (ev) {
-      case LinkEvent::kPacket: {
-        const bool new_session = answerer_.on_packet(in, counters_);
-        drain_to_latest(commands_, latest);
-        const std::uint64_t made = commands_made_.load(std::memory_order_acquire);
-        if (made == commands_seen && counters_.packets.load(std::memory_order_relaxed) > 1) {
-          compute_overruns_.fetch_add(1, std::memory_order_relaxed);
-        }
-        commands_seen = made;
-        answerer_.answer(in, latest, out);
-        const bool sent = link_.reply(out);
-        const std::int64_t took = monotonic_ns() - in.received_ns;
-        if (sent) {
-          counters_.answers.fetch_add(1, std::memory_order_relaxed);
-        } else {
-          counters_.send_errors.fetch_add(1, std::memory_order_relaxed);
-          event(RtEvent::Kind::kSendFailed, in.ipoc, link_.last_problem());
-        }
-        answer_latency_.record(took);
-        cycle_.ipoc = in.ipoc;
-        cycle_.received_ns = in.received_ns;
-        cycle_.answered_ns = in.received_ns + took;
-        cycle_.correction_sent = out.correction;
-        cycle_.command = latest;
-        cycles_.try_push(cycle_);  // full: dropped and counted; telemetry never holds us up
-        if (took > config_.rsi.cycle_ns) {
-          counters_.late.fetch_add(1, std::memory_order_relaxed);
-        }
-        if (new_session && answerer_.session() > 1) {
-          event(RtEvent::Kind::kRestart, answerer_.session(), "new RSI session");
-        }
-        connected_.store(true, std::memory_order_relaxed);
-        if (answerer_.stale()) {
-          break;  // answered; it does not drive the loop
-        }
-        sample.input = in;
-        sample.link_session = answerer_.session();
-        sample.new_session = new_session;
-        sample.robot_lost = false;
-        robot_samples_.try_push(sample);
-        wake_compute();
-        if (forward_inputs_) {
-          to_acquisition_.try_push(in);
-        }
+      case LinkEvent::kPacket:
+        on_robot_packet(in);
         break;
-      }
       case LinkEvent::kTimeout:
-        if (answerer_.on_silence(wait_ns, counters_)) {
-          connected_.store(false, std::memory_order_relaxed);
-          event(RtEvent::Kind::kSilent, answerer_.session(), "the robot stopped sending");
-          sample = RobotSample{};
-          sample.link_session = answerer_.session();
-          sample.robot_lost = true;
-          robot_samples_.try_push(sample);
-          wake_compute();
-        }
+        at = monotonic_ns();
         break;
       case LinkEvent::kForeign:
         counters_.foreign.fetch_add(1, std::memory_order_relaxed);
@@ -197,8 +231,19 @@ void Pipeline::rsi_loop() noexcept {
         event(RtEvent::Kind::kMalformed, 0, link_.last_problem());
         break;
       case LinkEvent::kError:
+        at = monotonic_ns();
         event(RtEvent::Kind::kLinkError, 0, link_.last_problem());
         break;
+    }
+    if (answerer_.check_silence(at, counters_)) {
+      connected_.store(false, std::memory_order_relaxed);
+      event(RtEvent::Kind::kSilent, answerer_.session(), "the robot stopped sending");
+      sample_ = RobotSample{};
+      sample_.link_session = answerer_.session();
+      sample_.robot_lost = true;
+      sample_.applied = answerer_.applied();
+      robot_samples_.try_push(sample_);
+      wake_compute();
     }
   }
   notify_loop_exit("rsi");
@@ -223,13 +268,14 @@ void Pipeline::compute_loop() noexcept {
     std::int64_t packet_ns = 0;
     while (robot_samples_.try_pop(sample)) {
       if (sample.new_session || sample.robot_lost) {
-        compute_.link_reset(sample.link_session, sample.robot_lost);
+        compute_.link_reset(sample.link_session, sample.robot_lost, sample.applied);
         request_flag = false;  // a new session's first raised flag is a new request
       }
       if (sample.robot_lost) {
         continue;
       }
-      compute_.robot_input(sample.input);
+      compute_.robot_input(sample.input,
+                           RobotLinkState{sample.applied, sample.link_fault, sample.period_ready});
       packet_ns = sample.input.received_ns;
       if (config_.request_tag >= 0 && ((sample.input.tag_mask >> flag_tag) & 1U) != 0) {
         const bool high = sample.input.tags[flag_tag] >= 0.5;

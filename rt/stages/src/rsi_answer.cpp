@@ -1,70 +1,160 @@
 #include "mpos/rt/rsi_answer.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 namespace mpos::rt {
 
-bool RsiAnswerer::on_packet(const RobotInput& in, LinkCounters& counters) noexcept {
-  counters.packets.fetch_add(1, std::memory_order_relaxed);
-  silent_ns_ = 0;
-  stale_ = false;
-  bool new_session = !connected_;
-  if (connected_) {
-    // A little behind the newest: one packet overtaken by the next on the way. Far behind: the
-    // controller started RSI again.
-    constexpr std::uint64_t kReorderCycles = 16;
-    if (in.ipoc < last_ipoc_ && ipoc_step_ != 0 &&
-        last_ipoc_ - in.ipoc <= kReorderCycles * ipoc_step_) {
-      counters.stale.fetch_add(1, std::memory_order_relaxed);
-      // Its gap was counted as a loss when the newer packet came; it was late, not lost.
-      if (counters.lost.load(std::memory_order_relaxed) > 0) {
-        counters.lost.fetch_sub(1, std::memory_order_relaxed);
-      }
-      stale_ = true;
-      return false;
-    }
-    if (in.ipoc < last_ipoc_) {
-      counters.restarts.fetch_add(1, std::memory_order_relaxed);
-      new_session = true;
-    } else if (in.ipoc > last_ipoc_) {
-      const std::uint64_t step = in.ipoc - last_ipoc_;
-      if (ipoc_step_ == 0 || step < ipoc_step_) {
-        ipoc_step_ = step;
-      }
-      // Controllers step IPOC by the cycle in ms, simulators by 1: count in learned steps.
-      const std::uint64_t missing = (step + ipoc_step_ / 2) / ipoc_step_ - 1;
-      counters.lost.fetch_add(missing, std::memory_order_relaxed);
-    }
-  }
-  if (new_session) {
-    ++session_;
-    connected_ = true;
-    ipoc_step_ = 0;
-    sent_.setZero();
-  }
-  last_ipoc_ = in.ipoc;
-  return new_session;
+namespace {
+
+GovernorLimits governor_limits(const RsiParams& p) {
+  GovernorLimits g;
+  g.resolution = p.resolution;
+  g.dof_mask = p.dof_mask;
+  g.cycle_ns = p.cycle_ns;
+  g.max_step_mm = p.max_step_mm;
+  g.max_step_deg = p.max_step_deg;
+  g.max_speed_mm_s = p.max_speed_mm_s;
+  g.max_speed_deg_s = p.max_speed_deg_s;
+  g.max_rate_mm_s = p.max_rate_mm_s;
+  g.max_rate_deg_s = p.max_rate_deg_s;
+  g.max_offset_mm = p.max_offset_mm;
+  g.max_offset_deg = p.max_offset_deg;
+  return g;
 }
 
-void RsiAnswerer::answer(const RobotInput& in, const CorrectionCommand& latest,
-                         RobotOutput& out) noexcept {
-  out.ipoc = in.ipoc;
-  // A command of an older link session is stale: hold what was sent. So is a stale packet's
-  // answer: the controller has moved on, and what it carries might never be applied.
-  PoseVector target = latest.session == session_ && !stale_ ? latest.offset : sent_;
-  PoseVector next = sent_;
-  for (Eigen::Index d = 0; d < 6; ++d) {
-    if ((p_.dof_mask & (1U << static_cast<unsigned>(d))) == 0 || !std::isfinite(target[d])) {
-      continue;
-    }
-    // Pace a backlog (two commands between packets) instead of sending a double step.
-    const double cap = d >= 3 ? p_.max_step_deg : p_.max_step_mm;
-    const double step = std::clamp(target[d] - sent_[d], -cap, cap);
-    next[d] = sent_[d] + std::round(step / p_.resolution) * p_.resolution;
+bool moving(LoopState s) {
+  return s == LoopState::kPositioning || s == LoopState::kTracking || s == LoopState::kTraining;
+}
+
+void bump(std::atomic<std::uint64_t>& counter) {
+  counter.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+RsiAnswerer::RsiAnswerer(const RsiParams& params) noexcept
+    : p_(params),
+      sequence_(params.robot_port, static_cast<std::uint64_t>(params.silence_cycles),
+                params.cycle_ns),
+      books_(params.relative, params.holdon),
+      period_(params.cycle_ns),
+      governor_(governor_limits(params)) {}
+
+LinkFault RsiAnswerer::fault() const noexcept {
+  switch (books_.problem()) {
+    case BooksProblem::kNone:
+      break;
+    case BooksProblem::kNoDelay:
+      return LinkFault::kNoDelay;
+    case BooksProblem::kDelayUnreadable:
+      return LinkFault::kDelayUnreadable;
+    case BooksProblem::kDelayInconsistent:
+      return LinkFault::kDelayInconsistent;
   }
-  out.correction = p_.relative ? (next - sent_).eval() : next;
-  sent_ = next;
+  return period_.mismatch() ? LinkFault::kCycleMismatch : LinkFault::kNone;
+}
+
+void RsiAnswerer::open_session(const RobotInput& in) noexcept {
+  ++session_id_;
+  books_.reset();
+  books_.settle(0, in);  // takes its Delay.D as the session's start
+  period_.reset();
+  period_.add(in.arrival_ns, 1);
+  connected_ = true;
+  silent_ = false;
+  last_session_ns_ = in.arrival_ns;
+}
+
+PacketOutcome RsiAnswerer::on_packet(const RobotInput& in, LinkCounters& counters) noexcept {
+  PacketOutcome out;
+  bump(counters.packets);
+  if (in.tag_invalid != 0 || in.pose_invalid || in.delay_invalid) {
+    bump(counters.bad_values);
+  }
+  PacketVerdict v = sequence_.judge(in.ipoc, in.source_port, in.arrival_ns);
+  if (v.order == PacketOrder::kNext && silent_ && !books_.continues(v.missing, in)) {
+    // Back after a silence, but its Delay.D does not count the packets in between as not
+    // taken: the controller started RSI again. That is a new session, and it must open.
+    sequence_.close();
+    v = sequence_.judge(in.ipoc, in.source_port, in.arrival_ns);
+  }
+  out.order = v.order;
+  out.answer = v.order != PacketOrder::kForeign;
+  switch (v.order) {
+    case PacketOrder::kForeign:
+      bump(counters.foreign);
+      return out;
+    case PacketOrder::kOpening:
+      bump(counters.opening);
+      return out;
+    case PacketOrder::kRestart:
+      if (session_id_ != 0) {
+        bump(counters.restarts);
+      }
+      [[fallthrough]];
+    case PacketOrder::kOpened:
+      open_session(in);
+      out.drives_loop = true;
+      out.new_session = true;
+      break;
+    case PacketOrder::kNext:
+      if (silent_) {
+        bump(counters.resumed);
+        out.resumed = true;
+        silent_ = false;
+        connected_ = true;
+        sequence_.set_silent(false);
+      }
+      books_.settle(v.missing, in);
+      period_.add(in.arrival_ns, v.missing + 1);
+      counters.lost.fetch_add(v.missing, std::memory_order_relaxed);
+      last_session_ns_ = in.arrival_ns;
+      out.drives_loop = true;
+      break;
+    case PacketOrder::kDuplicate:
+      bump(counters.duplicates);
+      out.repeat = true;
+      return out;
+    case PacketOrder::kStale:
+      if (v.seen_before) {
+        bump(counters.duplicates);
+      } else {
+        bump(counters.stale);
+        // Its gap was counted as a loss when the newer packet came; it was late, not lost.
+        if (counters.lost.load(std::memory_order_relaxed) > 0) {
+          counters.lost.fetch_sub(1, std::memory_order_relaxed);
+        }
+      }
+      return out;
+    case PacketOrder::kOutOfSequence:
+      bump(counters.out_of_sequence);
+      return out;
+  }
+  counters.period_ns.store(period_.period_ns(), std::memory_order_relaxed);
+  counters.delay.store(books_.delay(), std::memory_order_relaxed);
+  return out;
+}
+
+void RsiAnswerer::answer(const RobotInput& in, const PacketOutcome& outcome,
+                         const CorrectionCommand& latest, RobotOutput& out) noexcept {
+  out.ipoc = in.ipoc;
+  if (outcome.drives_loop) {
+    const Digits& held = books_.applied();
+    // The robot moves only on a command of this session that asks for motion, and only while
+    // what it holds is known and its period is the configured one; otherwise it holds.
+    const bool may_move = latest.session == session_id_ && moving(latest.state) &&
+                          fault() == LinkFault::kNone && period_.ready();
+    const Digits next =
+        may_move ? governor_.next(held, latest.offset, period_.period_ns(), in.arrival_ns) : held;
+    const Digits rkorr = p_.relative ? Digits(next - held) : next;
+    books_.sent(rkorr);
+    out.correction = governor_.to_units(rkorr);
+  } else if (p_.relative) {
+    out.correction.setZero();  // no new correction
+  } else {
+    // Stale: what the robot is expected to hold. Opening or out of sequence: if it is the
+    // controller starting again, it holds nothing.
+    out.correction = outcome.order == PacketOrder::kStale ? governor_.to_units(books_.expected())
+                                                          : PoseVector::Zero();
+  }
 
   const auto set = [&out](int index, double value) {
     if (index >= 0) {
@@ -76,16 +166,15 @@ void RsiAnswerer::answer(const RobotInput& in, const CorrectionCommand& latest,
   set(p_.fault_output, latest.state == LoopState::kFault ? 1.0 : 0.0);
 }
 
-bool RsiAnswerer::on_silence(std::int64_t waited_ns, LinkCounters& counters) noexcept {
-  if (!connected_) {
-    return false;
-  }
-  silent_ns_ += waited_ns;
-  if (silent_ns_ < static_cast<std::int64_t>(p_.silence_cycles) * p_.cycle_ns) {
+bool RsiAnswerer::check_silence(std::int64_t now_ns, LinkCounters& counters) noexcept {
+  if (!connected_ ||
+      now_ns - last_session_ns_ < static_cast<std::int64_t>(p_.silence_cycles) * p_.cycle_ns) {
     return false;
   }
   connected_ = false;
-  counters.silences.fetch_add(1, std::memory_order_relaxed);
+  silent_ = true;
+  sequence_.set_silent(true);
+  bump(counters.silences);
   return true;
 }
 

@@ -32,9 +32,18 @@ SignalFrame frame(double s1, double s2, double s3) {
 }
 
 // Steps with a frame stamped at `now`, as the acquisition stage stamps them.
+SignalFrame timed(SignalFrame f, std::int64_t now) {
+  f.timestamp_ns = now;
+  return f;
+}
+
+// One cycle, after a packet from a robot that took every answer so far.
 const CorrectionCommand& step_at(ComputeStage& c, const ActiveModel& m, SignalFrame f,
                                  std::int64_t now) {
   f.timestamp_ns = now;
+  RobotInput in;
+  in.has_pose = true;
+  c.robot_input(in, RobotLinkState{c.last().offset, LinkFault::kNone, true});
   return c.step(m, f, now);
 }
 
@@ -346,9 +355,9 @@ TEST(ComputeStage, AFirstConnectionKeepsTheRequestedMotion) {
   ComputeStage c;
   c.request(LoopRequest::kTrack);
   step_at(c, xyz_model(), frame(10.0, 20.0, 30.0), 0);
-  c.link_reset(1, false);
+  c.link_reset(1, false, PoseVector::Zero());
   EXPECT_EQ(step_at(c, xyz_model(), frame(10.5, 20.0, 30.0), 0).state, LoopState::kTracking);
-  c.link_reset(2, false);  // a restart while moving
+  c.link_reset(2, false, PoseVector::Zero());  // a restart while moving
   EXPECT_EQ(c.last().fault, FaultCode::kRobotLost);
 }
 
@@ -357,7 +366,7 @@ TEST(ComputeStage, LinkResetClearsTheOffsetAndStopsMotion) {
   c.request(LoopRequest::kTrack);
   step_at(c, xyz_model(), frame(10.5, 20.0, 30.0), 0);
   EXPECT_NE(c.last().offset, PoseVector::Zero());
-  c.link_reset(2, true);
+  c.link_reset(2, true, PoseVector::Zero());
   EXPECT_EQ(c.last().offset, PoseVector::Zero());
   EXPECT_EQ(c.last().session, 2U);
   EXPECT_EQ(c.last().fault, FaultCode::kRobotLost);
@@ -391,8 +400,8 @@ TEST(ComputeStage, TrainingFollowsThePlanRecordsEveryCycleAndEnds) {
   std::int64_t t = 0;
   for (int cycle = 0; cycle < 60 && (cycle == 0 || c.last().state == LoopState::kTraining);
        ++cycle, t += 12 * kMs) {
-    c.robot_input(robot_at(1000.0));
-    const auto& cmd = step_at(c, none, frame(10.0, 20.0, 30.0), t);
+    c.robot_input(robot_at(1000.0), RobotLinkState{c.last().offset, LinkFault::kNone, true});
+    const auto& cmd = c.step(none, timed(frame(10.0, 20.0, 30.0), t), t);
     lowest = std::min(lowest, cmd.offset[1]);
     EXPECT_EQ(cmd.offset[0], 0.0);  // the other DOFs stay still
     if (const TrainingSample* row = c.training_sample()) {
@@ -419,8 +428,9 @@ TEST(ComputeStage, TrainingWithoutTheRobotPoseFaults) {
   c.request(r);
   RobotInput in;
   in.has_pose = false;
-  c.robot_input(in);
-  EXPECT_EQ(step_at(c, ActiveModel{}, frame(10.0, 20.0, 30.0), 0).fault, FaultCode::kNoRobotPose);
+  c.robot_input(in, RobotLinkState{PoseVector::Zero(), LinkFault::kNone, true});
+  EXPECT_EQ(c.step(ActiveModel{}, timed(frame(10.0, 20.0, 30.0), 0), 0).fault,
+            FaultCode::kNoRobotPose);
 }
 
 TEST(ComputeStage, TrainingMotionStillObeysTheSafetyLimits) {
@@ -435,11 +445,67 @@ TEST(ComputeStage, TrainingMotionStillObeysTheSafetyLimits) {
   r.plan.nominal_cycles = 1;
   c.request(r);
   for (int i = 0; i < 5; ++i) {
-    c.robot_input(robot_at(1000.0));
     step_at(c, m, frame(10.0, 20.0, 30.0), i * 12 * kMs);
   }
   EXPECT_EQ(c.last().fault, FaultCode::kStepLimit);
   EXPECT_EQ(c.last().fault_detail, 1);
+}
+
+TEST(ComputeStage, ALinkThatCannotBeTrustedStopsMotionAndSaysWhy) {
+  ComputeStage c;
+  c.request(LoopRequest::kTrack);
+  step_at(c, xyz_model(), frame(10.5, 20.0, 30.0), 0);
+  RobotInput in;
+  c.robot_input(in, RobotLinkState{c.last().offset, LinkFault::kCycleMismatch, true});
+  const CorrectionCommand& cmd = c.step(xyz_model(), timed(frame(10.5, 20.0, 30.0), kMs), kMs);
+  EXPECT_EQ(cmd.fault, FaultCode::kRobotLink);
+  EXPECT_EQ(cmd.fault_detail, static_cast<std::uint8_t>(LinkFault::kCycleMismatch));
+  EXPECT_EQ(cmd.link_fault, LinkFault::kCycleMismatch);
+}
+
+TEST(ComputeStage, HoldsUntilTheRobotsPeriodIsMeasured) {
+  ComputeStage c;
+  c.request(LoopRequest::kTrack);
+  RobotInput in;
+  c.robot_input(in, RobotLinkState{PoseVector::Zero(), LinkFault::kNone, false});
+  const CorrectionCommand& cmd = c.step(xyz_model(), timed(frame(10.5, 20.0, 30.0), 0), 0);
+  EXPECT_EQ(cmd.state, LoopState::kTracking);
+  EXPECT_EQ(cmd.offset, PoseVector::Zero());
+}
+
+TEST(ComputeStage, IsNotDoneWhileTheRobotHasNotTakenTheOffset) {
+  ActiveModel m = xyz_model();
+  ComputeStage c;
+  c.request(LoopRequest::kPosition);
+  c.step(m, timed(frame(10.5, 20.0, 30.0), 0), 0);
+  const PoseVector wanted = c.last().offset;
+  ASSERT_NE(wanted, PoseVector::Zero());
+  // The sensors say the part is reached, but the robot still holds nothing (its answers were
+  // late, say): that is no stop.
+  std::int64_t t = 0;
+  for (int i = 0; i < 30; ++i) {
+    t += 12 * kMs;
+    RobotInput in;
+    c.robot_input(in, RobotLinkState{PoseVector::Zero(), LinkFault::kNone, true});
+    EXPECT_EQ(c.step(m, timed(frame(10.0, 20.0, 30.0), t), t).state, LoopState::kPositioning);
+  }
+  for (int i = 0; i < 30 && c.last().state == LoopState::kPositioning; ++i) {
+    t += 12 * kMs;
+    step_at(c, m, frame(10.0, 20.0, 30.0), t);
+  }
+  EXPECT_EQ(c.last().state, LoopState::kDone);
+}
+
+TEST(ComputeStage, ANewMotionStartsFromWhatTheRobotHolds) {
+  ComputeStage c;
+  RobotInput in;
+  PoseVector held = PoseVector::Zero();
+  held[0] = 1.5;
+  c.robot_input(in, RobotLinkState{held, LinkFault::kNone, true});
+  c.request(LoopRequest::kTrack);
+  const CorrectionCommand& cmd = c.step(xyz_model(), timed(frame(10.0, 20.0, 30.0), 0), 0);
+  EXPECT_DOUBLE_EQ(cmd.offset[0], 1.5);
+  EXPECT_DOUBLE_EQ(cmd.robot_applied[0], 1.5);
 }
 
 }  // namespace

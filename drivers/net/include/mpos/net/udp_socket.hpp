@@ -34,9 +34,10 @@ class UdpSocket {
   ~UdpSocket();
 
   // Waits up to timeout_ns (0: do not wait) for one datagram. kTruncated: it was larger than
-  // `capacity` (the rest is discarded). Never allocates.
+  // `capacity` (the rest is discarded). arrival_ns, when given: when the datagram reached the
+  // host (the kernel's stamp, on CLOCK_MONOTONIC). Never allocates.
   RecvStatus receive(char* buffer, std::size_t capacity, std::size_t& size, Endpoint& from,
-                     std::int64_t timeout_ns) noexcept;
+                     std::int64_t timeout_ns, std::int64_t* arrival_ns = nullptr) noexcept;
 
   bool send_to(const char* data, std::size_t size, const Endpoint& to) noexcept;
 

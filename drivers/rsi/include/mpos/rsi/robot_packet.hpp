@@ -26,8 +26,12 @@
 // - At most kMaxPacketBytes bytes, kMaxDepth levels and kMaxAttributesPerElement attributes per
 //   element.
 // When several problems are present, a structural one (truncated, malformed, too_deep,
-// duplicate_attribute, wrong_root) is reported before a value one (not_numeric, non_finite, an
-// incomplete RIst/…/Delay reported as malformed), and missing_ipoc last.
+// duplicate_attribute, wrong_root) is reported before an IPOC one (not_numeric, non_finite,
+// two IPOC elements), and missing_ipoc last.
+// A packet whose framing and IPOC are good is ok whatever its other values: a tag or a group
+// (RIst, RSol, AIPos, ASPos, Delay) whose value is not a number, not finite, incomplete or sent
+// twice is only marked invalid (tag_invalid, *_invalid), and the first such problem is kept in
+// value_problem. One sensor wired to the robot's I/O that reads NaN must not take the link down.
 //
 // The parse allocates nothing, throws nothing, uses no locale or stdio and is linear in the
 // datagram length (with the attribute limits above as constant factors): it is called on the
@@ -62,6 +66,12 @@ struct RobotPacket {
   bool has_aipos = false;  // actual axis angles: mpos's feedback
   bool has_aspos = false;  // axis setpoint
   bool has_delay = false;
+  // Sent, but a value was not usable (the group is then not has_…).
+  bool rist_invalid = false;
+  bool rsol_invalid = false;
+  bool aipos_invalid = false;
+  bool aspos_invalid = false;
+  bool delay_invalid = false;
   CartesianValues rist{};
   CartesianValues rsol{};
   AxisValues aipos{};
@@ -71,6 +81,8 @@ struct RobotPacket {
   // Input tags, in TagSet order; bit i of tag_present says tag i was in the packet.
   std::array<double, kMaxTags> tag_values{};
   std::uint32_t tag_present = 0;
+  std::uint32_t tag_invalid = 0;  // bit i: tag i was sent but its value was not usable
+  ParseResult value_problem = ParseResult::ok;  // the first value that was not usable
 
   RootType type;
 

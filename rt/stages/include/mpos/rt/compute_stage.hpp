@@ -36,6 +36,13 @@ struct TrainingSample {
   std::array<SignalState, kMaxSignals> state{};
 };
 
+// What the RSI stage tells the compute stage about the robot with each packet.
+struct RobotLinkState {
+  PoseVector applied = PoseVector::Zero();  // the correction it holds (the RSI stage's books)
+  LinkFault fault = LinkFault::kNone;       // why it must not move, if it must not
+  bool period_ready = false;                // its packet period is measured: it may move
+};
+
 // fault_detail of kSignalInvalid when the whole frame is stale rather than one signal invalid.
 inline constexpr std::uint8_t kStaleFrameDetail = 255;
 
@@ -47,12 +54,14 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
   void request(const ControlRequest& r) noexcept;
   void request(LoopRequest r) noexcept;
 
-  // The newest robot packet (its pose is recorded by the training).
-  void robot_input(const RobotInput& in) noexcept;
+  // The newest robot packet (its pose is recorded by the training), with what the RSI stage
+  // knows of the robot: the correction it holds before this packet's answer, and whether the
+  // link lets it move.
+  void robot_input(const RobotInput& in, const RobotLinkState& link) noexcept;
 
-  // The robot link restarted (new RSI session) or went silent: the robot's offset is gone, so
-  // ours is reset and any motion stops.
-  void link_reset(std::uint64_t link_session, bool robot_lost) noexcept;
+  // The robot link opened a new RSI session, or went silent: motion stops, and the offset is
+  // what the robot holds (nothing in a new session).
+  void link_reset(std::uint64_t link_session, bool robot_lost, const PoseVector& applied) noexcept;
 
   const CorrectionCommand& step(const ActiveModel& model, const SignalFrame& frame,
                                 std::int64_t now_ns) noexcept;
@@ -106,6 +115,8 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
 
   PoseVector robot_pose_ = PoseVector::Zero();
   bool has_robot_pose_ = false;
+  // Nothing holds motion back until the RSI stage says so with a packet.
+  RobotLinkState link_{PoseVector::Zero(), LinkFault::kNone, true};
 };
 
 }  // namespace mpos::rt

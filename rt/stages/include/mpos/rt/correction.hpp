@@ -34,10 +34,22 @@ enum class FaultCode : std::uint8_t {
   kRobotLost,
   kUnobservable,  // the signals still valid cannot see a controlled DOF (fault_detail: the DOF)
   kNoRobotPose,   // training needs the robot's pose (<RIst>) in every packet
+  kRobotLink,     // what the robot applied cannot be known, or its cycle is not the configured
+                  // one (fault_detail: the LinkFault)
+};
+
+// Why the RSI link lets nothing move, when it does not.
+enum class LinkFault : std::uint8_t {
+  kNone,
+  kNoDelay,            // the robot sends no Delay.D: what it applied cannot be confirmed
+  kDelayUnreadable,    // its Delay.D was unreadable
+  kDelayInconsistent,  // its Delay.D does not agree with the packets it sent
+  kCycleMismatch,      // its packets do not come every configured cycle
 };
 
 const char* to_string(LoopState s);
 const char* to_string(FaultCode f);
+const char* to_string(LinkFault f);
 
 struct CorrectionCommand {
   std::uint64_t sequence = 0;
@@ -50,6 +62,10 @@ struct CorrectionCommand {
   std::uint64_t invalid_mask = 0;     // bit i: model signal i is invalid this cycle
   std::uint8_t model_variant = 0;     // kFullModelVariant, 1 + i (without signal i), or the mask's
   std::uint64_t ipoc = 0;             // of the newest robot packet when this was computed
+  // What the robot held before that packet's answer (the RSI stage's books), and whether the
+  // link lets it move.
+  PoseVector robot_applied = PoseVector::Zero();
+  LinkFault link_fault = LinkFault::kNone;
   std::uint64_t trainings_done = 0;   // completed training motions since start
   std::uint32_t training_cycles = 0;  // cycles of the current or last training
   std::int64_t made_ns = 0;           // CLOCK_MONOTONIC when the compute stage made it

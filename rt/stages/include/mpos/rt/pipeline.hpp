@@ -53,6 +53,9 @@ struct RobotSample {
   std::uint64_t link_session = 0;
   bool new_session = false;
   bool robot_lost = false;
+  PoseVector applied = PoseVector::Zero();  // what the robot holds before this packet's answer
+  LinkFault link_fault = LinkFault::kNone;  // why the robot must not move, if it must not
+  bool period_ready = false;                // its packet period has been measured
 };
 
 // A problem seen on the RT side, reported through a ring and logged by the non-RT side.
@@ -66,6 +69,8 @@ struct RtEvent {
     kFault,        // compute: value = IPOC, code = FaultCode, detail_index = its detail
     kModelSwitch,  // compute: value = IPOC, code = model variant, mask = invalid signals
     kState,        // compute: value = IPOC, code = the new LoopState
+    kBadValue,     // RSI: value = IPOC, mask = invalid input tags, detail = the first problem
+    kResumed,      // RSI: the robot is back after a silence, in the same session
   };
   Kind kind = Kind::kMalformed;
   std::int64_t at_ns = 0;
@@ -150,6 +155,8 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
 
  private:
   void rsi_loop() noexcept;
+  void on_robot_packet(const RobotInput& in) noexcept;
+  void wake_compute() noexcept;
   void compute_loop() noexcept;
   void acquisition_loop() noexcept;
   void event(RtEvent::Kind kind, std::uint64_t value, const char* detail) noexcept;
@@ -187,7 +194,14 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   std::atomic<std::uint64_t> commands_made_{0};  // compute → RSI: for the overrun count
   bool running_ = false;
   bool forward_inputs_ = false;
-  CycleSample cycle_;  // the RSI thread's scratch (too big for its stack frame each packet)
+  // The RSI thread's scratch (too big for its stack frame each packet).
+  CycleSample cycle_;
+  RobotSample sample_;
+  RobotOutput out_;
+  RobotOutput last_out_;  // the answer to the newest packet of the session, for its duplicates
+  CorrectionCommand latest_;
+  std::uint64_t commands_seen_ = 0;
+  bool compute_woken_ = false;
   RtThread rsi_thread_;
   RtThread compute_thread_;
   RtThread acquisition_thread_;

@@ -1,26 +1,48 @@
 #pragma once
-// The RSI stage's logic for one controller packet (the thread and socket are elsewhere): echo
-// the IPOC, turn the compute stage's wanted offset into RKorr for the configured correction
-// mode, write the status outputs, and keep the link's books — sessions, lost packets, late
-// answers, silence. No heap, no locks, no I/O.
+// The RSI stage's logic for one controller packet (the thread and socket are elsewhere): which
+// session the packet belongs to (rsi_session.hpp), what the robot has applied (robot_books.hpp),
+// the robot's real packet period (packet_period.hpp), the answer within every limit from there
+// (answer_governor.hpp), the status outputs, silence, and the link's counters.
+// No heap, no locks, no I/O.
+//
+// The safety rules it keeps (../shared/DESIGN.md, "Safety model of the RSI link"):
+// - Only packets of the robot's session drive the loop and move the robot. A duplicate of the
+//   newest packet gets the same answer again (whichever copy the controller takes, it applies
+//   that correction once); a stale, out-of-sequence or opening packet gets no new correction.
+// - Silence is the time since the last packet of the session, whatever else arrives.
+// - Every correction is judged from what the robot holds, as its own Delay.D confirms.
+// - The robot moves only while the books are trusted and its packet period matches the
+//   configuration; otherwise it holds, and the compute stage raises the fault that names why.
 
 #include <atomic>
 #include <cstdint>
 
 #include "mpos/hal/robot_link.hpp"
+#include "mpos/rt/answer_governor.hpp"
 #include "mpos/rt/correction.hpp"
+#include "mpos/rt/packet_period.hpp"
+#include "mpos/rt/robot_books.hpp"
+#include "mpos/rt/rsi_session.hpp"
 
 namespace mpos::rt {
 
 struct RsiParams {
   std::int64_t cycle_ns = 12'000'000;
   bool relative = true;          // RSI relative mode: each RKorr adds to the robot's offset
+  bool holdon = false;           // the RKorr channel's HOLDON in the robot's RSI config
+  std::uint16_t robot_port = 0;  // the controller's UDP port; 0: learned per session
   std::uint8_t dof_mask = 0x07;  // bit d: DOF d is driven (X=bit 0 … C=bit 5); others send 0
-  double max_step_mm = 0.5;      // at most this much new correction per packet
+  double max_step_mm = 0.5;      // limits as the robot must see them (answer_governor.hpp)
   double max_step_deg = 0.05;
+  double max_speed_mm_s = 10.0;
+  double max_speed_deg_s = 1.0;
+  double max_rate_mm_s = 25.0;
+  double max_rate_deg_s = 2.5;
+  double max_offset_mm = 10.0;
+  double max_offset_deg = 2.0;
   int silence_cycles = 10;
   // What one RKorr digit is worth on the wire (4 decimals). Corrections are sent in whole
-  // steps of it and the rest kept for later, so the robot's sum is exactly what mposd counts.
+  // digits, so the robot's sum is exactly what the books hold.
   double resolution = 1e-4;
   int status_output = -1;  // indices into RobotOutput::outputs, −1 when not configured
   int done_output = -1;
@@ -29,49 +51,71 @@ struct RsiParams {
 
 // Written by the RSI thread only; read anywhere (relaxed).
 struct LinkCounters {
-  std::atomic<std::uint64_t> packets{0};    // valid packets from the robot
+  std::atomic<std::uint64_t> packets{0};    // packets from the robot's address that parsed
   std::atomic<std::uint64_t> answers{0};    // replies sent
   std::atomic<std::uint64_t> late{0};       // replies sent more than a cycle after the packet
-  std::atomic<std::uint64_t> lost{0};       // packets missing by the IPOC sequence
-  std::atomic<std::uint64_t> foreign{0};    // datagrams from other addresses
+  std::atomic<std::uint64_t> lost{0};       // packets of the session missing by IPOC
+  std::atomic<std::uint64_t> foreign{0};    // datagrams from other addresses or ports
   std::atomic<std::uint64_t> malformed{0};  // datagrams from the robot that did not parse
+  std::atomic<std::uint64_t> bad_values{0};  // packets with a value that was not a number
   std::atomic<std::uint64_t> send_errors{0};
-  std::atomic<std::uint64_t> restarts{0};  // the robot's IPOC went back: a new RSI session
-  std::atomic<std::uint64_t> stale{0};     // a packet older than one already seen (reordered)
-  std::atomic<std::uint64_t> silences{0};  // the robot stopped sending for silence_cycles
+  std::atomic<std::uint64_t> restarts{0};         // the robot began a new IPOC sequence
+  std::atomic<std::uint64_t> stale{0};            // overtaken on the way: late, not lost
+  std::atomic<std::uint64_t> duplicates{0};       // an IPOC that came before
+  std::atomic<std::uint64_t> out_of_sequence{0};  // in no sequence of the session
+  std::atomic<std::uint64_t> opening{0};          // answered while a session opened
+  std::atomic<std::uint64_t> silences{0};  // no packet of the session for silence_cycles
+  std::atomic<std::uint64_t> resumed{0};   // back after a silence, the same session
   std::atomic<std::uint64_t> max_answer_ns{0};
+  std::atomic<std::int64_t> period_ns{0};  // the robot's measured packet period
+  std::atomic<std::int64_t> delay{0};      // its Delay.D, as last read
+};
+
+// What one packet is to the loop.
+struct PacketOutcome {
+  PacketOrder order = PacketOrder::kOpening;
+  bool answer = false;       // it gets an answer (all but foreign packets)
+  bool repeat = false;       // the answer is the last one again (a duplicate of the newest)
+  bool drives_loop = false;  // a packet of the session: the compute stage gets it
+  bool new_session = false;  // it opened a session: the robot holds no correction
+  bool resumed = false;      // the first after a silence, in the same session
 };
 
 class RsiAnswerer {
  public:
-  explicit RsiAnswerer(const RsiParams& params) noexcept : p_(params) {}
+  explicit RsiAnswerer(const RsiParams& params) noexcept;
 
-  // A valid packet arrived. Returns true when it starts a new link session (first packet, a
-  // restart, or the first after a silence): the robot's offset is then zero again.
-  bool on_packet(const RobotInput& in, LinkCounters& counters) noexcept;
+  // A packet from the robot's address: what it is, with the books settled by it.
+  PacketOutcome on_packet(const RobotInput& in, LinkCounters& counters) noexcept;
 
-  // Builds the answer to the packet just accepted from the compute stage's latest command.
-  void answer(const RobotInput& in, const CorrectionCommand& latest, RobotOutput& out) noexcept;
+  // The answer to the packet just judged (one with answer set and repeat not), from the
+  // compute stage's latest command: a new correction only for a packet that drives the loop.
+  void answer(const RobotInput& in, const PacketOutcome& outcome, const CorrectionCommand& latest,
+              RobotOutput& out) noexcept;
 
-  // Nothing arrived for `waited_ns`. Returns true when this makes the robot count as silent.
-  bool on_silence(std::int64_t waited_ns, LinkCounters& counters) noexcept;
+  // Called on every wake-up: true when this makes the robot count as silent.
+  bool check_silence(std::int64_t now_ns, LinkCounters& counters) noexcept;
 
-  // The packet just accepted is older than one seen before (delayed on the way): it is answered
-  // with no new correction and does not drive the loop.
-  bool stale() const noexcept { return stale_; }
-  std::uint64_t session() const noexcept { return session_; }
+  std::uint64_t session() const noexcept { return session_id_; }
   bool connected() const noexcept { return connected_; }
-  const PoseVector& sent_offset() const noexcept { return sent_; }
+  // The robot's correction before the answer to the newest packet, mm and deg.
+  PoseVector applied() const noexcept { return governor_.to_units(books_.applied()); }
+  const Digits& applied_digits() const noexcept { return books_.applied(); }
+  LinkFault fault() const noexcept;
+  bool period_ready() const noexcept { return period_.ready(); }
 
  private:
+  void open_session(const RobotInput& in) noexcept;
+
   RsiParams p_;
-  std::uint64_t session_ = 0;
+  RsiSession sequence_;
+  RobotBooks books_;
+  PacketPeriod period_;
+  AnswerGovernor governor_;
+  std::uint64_t session_id_ = 0;
   bool connected_ = false;
-  bool stale_ = false;
-  std::uint64_t last_ipoc_ = 0;
-  std::uint64_t ipoc_step_ = 0;  // the smallest positive IPOC increment seen (ms or counts)
-  std::int64_t silent_ns_ = 0;
-  PoseVector sent_ = PoseVector::Zero();  // correction the robot has received this session
+  bool silent_ = false;
+  std::int64_t last_session_ns_ = 0;  // the last packet of the session arrived
 };
 
 }  // namespace mpos::rt

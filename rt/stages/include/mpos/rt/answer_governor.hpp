@@ -1,0 +1,71 @@
+#pragma once
+// The last gate before the wire: from the correction the robot holds (the books) and the
+// offset the compute stage wants, the correction the robot will hold after this answer, within
+// every configured limit as the robot will see it:
+//   step    at most max_step per packet,
+//   speed   at most max_speed over the robot's real packet period (the shorter of it and the
+//           configured cycle),
+//   rate    at most max_rate of correction within any one second (every answer sent counts,
+//           taken or not, so a resent correction is never under-counted),
+//   offset  never beyond ±max_offset in total.
+// A backlog (a late answer, a silence, two commands between packets) is paced out at these
+// limits from where the robot is, never sent as one step. Everything is in whole wire digits,
+// rounded towards zero where a limit cuts, so what the robot parses is what was judged.
+// No heap, no I/O.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "mpos/hal/pose.hpp"
+#include "mpos/rt/robot_books.hpp"
+
+namespace mpos::rt {
+
+struct GovernorLimits {
+  double resolution = 1e-4;  // mm or deg per wire digit
+  std::uint8_t dof_mask = 0x07;
+  std::int64_t cycle_ns = 12'000'000;
+  double max_step_mm = 0.5;
+  double max_step_deg = 0.05;
+  double max_speed_mm_s = 10.0;
+  double max_speed_deg_s = 1.0;
+  double max_rate_mm_s = 25.0;
+  double max_rate_deg_s = 2.5;
+  double max_offset_mm = 10.0;
+  double max_offset_deg = 2.0;
+};
+
+class AnswerGovernor {
+ public:
+  // Answers a robot may send in one second at the fastest cycle mposd accepts (4 ms), with
+  // room to spare; when the window is full of answers under a second old, nothing new is sent.
+  static constexpr std::size_t kRateWindow = 512;
+
+  explicit AnswerGovernor(const GovernorLimits& limits) noexcept;
+
+  // The correction the robot should hold after this answer (digits), moving from `held`
+  // towards `target` (mm, deg). period_ns: the measured packet period (0: unknown, then the
+  // configured cycle is used).
+  Digits next(const Digits& held, const PoseVector& target, std::int64_t period_ns,
+              std::int64_t now_ns) noexcept;
+
+  // Converts between digits and mm/deg.
+  PoseVector to_units(const Digits& d) const noexcept;
+  Digits to_digits(const PoseVector& v) const noexcept;  // nearest digit
+
+ private:
+  void forget_before(std::int64_t now_ns) noexcept;
+
+  GovernorLimits limits_;
+  Digits step_cap_;
+  Digits offset_cap_;
+  Digits rate_cap_;
+  std::array<Digits, kRateWindow> recent_{};
+  std::array<std::int64_t, kRateWindow> recent_at_{};
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+  Digits recent_sum_ = Digits::Zero();
+};
+
+}  // namespace mpos::rt
