@@ -50,6 +50,7 @@ robot:
   robot_address: 127.0.0.1
   cycle_ms: {self.cycle_ms}
   correction_mode: {self.mode}
+  holdon: {"true" if self.mode == "absolute" else "false"}
   dofs: [{dofs}]
   input_tags: [AK.A1, AK.A2, AK.A3, AK.A4, In.i1]
   status_tag: DiO

@@ -34,6 +34,7 @@ int run(int argc, char** argv) {
   std::string target = "127.0.0.1";
   int port = 49152;
   std::string mode = "relative";
+  std::string holdon = "auto";
   std::string outputs;
   std::string csv;
   bool strict = false;
@@ -54,11 +55,17 @@ int run(int argc, char** argv) {
   app.add_option("--mode", mode, "How corrections are applied")
       ->check(CLI::IsMember({"relative", "absolute"}))
       ->capture_default_str();
+  app.add_option("--holdon", holdon,
+                 "On a late answer repeat the last RKorr (1) or reset it (0); auto: 0 in "
+                 "relative, 1 in absolute mode")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "0", "1"}));
   app.add_option("--csv", csv, "Write every answer: ipoc, latency_us, RKorr and the total offset");
   app.add_flag("--strict", strict, "Exit 3 if any answer was late, missing or wrong");
   CLI11_PARSE(app, argc, argv);
   cfg.mposd = mpos::net::make_endpoint(target, port);
   cfg.relative = mode == "relative";
+  cfg.holdon = holdon == "auto" ? !cfg.relative : holdon == "1";
   cfg.output_tags = outputs.empty() ? std::vector<std::string>{} : split(outputs);
   cfg.nominal << 1000.0, 0.0, 800.0, 0.0, 0.0, 0.0;
 

@@ -24,14 +24,15 @@ std::int64_t realtime_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-std::size_t format_rob(char* buf, std::size_t cap, std::uint64_t ipoc, const PoseVector& p) {
+std::size_t format_rob(char* buf, std::size_t cap, std::uint64_t ipoc, const PoseVector& p,
+                       std::uint64_t delay) {
   const int n = std::snprintf(
       buf, cap,
       "<Rob Type=\"KUKA\"><RIst X=\"%.4f\" Y=\"%.4f\" Z=\"%.4f\" A=\"%.4f\" B=\"%.4f\" C=\"%.4f\"/>"
       "<RSol X=\"%.4f\" Y=\"%.4f\" Z=\"%.4f\" A=\"%.4f\" B=\"%.4f\" C=\"%.4f\"/>"
-      "<Delay D=\"0\"/><IPOC>%llu</IPOC></Rob>",
+      "<Delay D=\"%llu\"/><IPOC>%llu</IPOC></Rob>",
       p[0], p[1], p[2], p[3], p[4], p[5], p[0], p[1], p[2], p[3], p[4], p[5],
-      static_cast<unsigned long long>(ipoc));
+      static_cast<unsigned long long>(delay), static_cast<unsigned long long>(ipoc));
   return n > 0 ? static_cast<std::size_t>(n) : 0;
 }
 
@@ -58,6 +59,11 @@ RobotSideResult run_robot_side(const RobotSideConfig& config) {
   std::array<char, 65536> rx{};
 
   // Takes every answer waiting (or arriving before `until`), matching it to its packet by IPOC.
+  // Only the answer to `awaited`, the packet sent last, is applied, as a controller does: one
+  // that comes after the next packet went out is late, and Delay.D counts it.
+  std::uint64_t awaited = cycles;  // none yet
+  PoseVector last_taken = PoseVector::Zero();
+  std::uint64_t missed = 0;
   const auto collect = [&](std::int64_t until) {
     while (true) {
       const std::int64_t left = until - monotonic_ns();
@@ -107,9 +113,15 @@ RobotSideResult run_robot_side(const RobotSideConfig& config) {
         rec.correction[static_cast<Eigen::Index>(d)] =
             reply.has_correction ? reply.correction[d] : 0.0;
       }
+      ++result.answers;
+      if (index != awaited) {
+        ++result.late;  // its cycle is over: not applied
+        continue;
+      }
+      rec.taken = true;
+      last_taken = rec.correction;
       offset = config.relative ? (offset + rec.correction).eval() : rec.correction;
       rec.offset = offset;
-      ++result.answers;
       if (rec.latency_ns > cycle_ns) {
         ++result.late;
       }
@@ -119,8 +131,18 @@ RobotSideResult run_robot_side(const RobotSideConfig& config) {
   std::int64_t next = monotonic_ns() + cycle_ns;
   for (std::uint64_t c = 0; c < cycles; ++c) {
     collect(next);  // the previous packet's answer is due before this packet goes out
+    if (c > 0 && !result.records[c - 1].taken) {
+      ++missed;
+      // What the RKorr channel holds without a fresh value (docs/rsi-protocol.md §4).
+      if (config.relative && config.holdon) {
+        offset += last_taken;
+      } else if (!config.relative && !config.holdon) {
+        offset.setZero();
+      }
+    }
+    awaited = c;
     const std::uint64_t ipoc = config.first_ipoc + c * step;
-    const std::size_t n = format_rob(tx.data(), tx.size(), ipoc, config.nominal + offset);
+    const std::size_t n = format_rob(tx.data(), tx.size(), ipoc, config.nominal + offset, missed);
     result.records[c].ipoc = ipoc;
     result.records[c].offset = offset;
     sent_at[c] = realtime_ns();
@@ -129,6 +151,7 @@ RobotSideResult run_robot_side(const RobotSideConfig& config) {
     next += cycle_ns;
   }
   collect(monotonic_ns() + 2 * cycle_ns);
+  awaited = cycles;
   for (const AnswerRecord& rec : result.records) {
     if (rec.latency_ns < 0) {
       ++result.late;  // never answered

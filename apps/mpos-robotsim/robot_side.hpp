@@ -2,7 +2,8 @@
 // The robot controller's side of RSI, as mpos-robotsim plays it: every cycle a <Rob> packet with
 // IPOC and the pose (nominal plus the corrections received), then the wait for the <Sen> answer
 // until the next cycle is due. Answers are checked the way the controller would: the IPOC must
-// be echoed, the Type must match, and an answer that misses its cycle is late.
+// be echoed, the Type must match, and an answer that misses its cycle is late, not applied, and
+// counted in the next packets' Delay.D.
 
 #include <cstdint>
 #include <string>
@@ -22,6 +23,7 @@ struct RobotSideConfig {
   std::string expect_type = "ImFree";
   std::vector<std::string> output_tags;  // as mposd writes them (for parsing the answers)
   bool relative = true;
+  bool holdon = false;  // a late answer repeats the last RKorr (HOLDON=1) or resets it
   PoseVector nominal = PoseVector::Zero();
 };
 
@@ -30,6 +32,7 @@ struct AnswerRecord {
   std::int64_t latency_ns = -1;  // packet sent → answer arrived (kernel time); −1: none
   PoseVector correction = PoseVector::Zero();
   PoseVector offset = PoseVector::Zero();  // the robot's total correction after applying it
+  bool taken = false;                      // it came before the next packet went out
 };
 
 struct RobotSideResult {

@@ -68,12 +68,14 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
     return;
   }
   const MapReader r(top.child("robot"), top.file(), "robot",
-                    {"listen_address", "listen_port", "robot_address", "cycle_ms", "sensor_type",
-                     "correction_mode", "silence_cycles", "dofs", "input_tags", "status_tag",
-                     "done_tag", "fault_tag", "request_tag"});
+                    {"listen_address", "listen_port", "robot_address", "robot_port", "holdon",
+                     "cycle_ms", "sensor_type", "correction_mode", "silence_cycles", "dofs",
+                     "input_tags", "status_tag", "done_tag", "fault_tag", "request_tag"});
   r.optional("listen_address", robot.listen_address);
   r.optional("listen_port", robot.listen_port, 1, 65535);
   r.optional("robot_address", robot.robot_address);
+  r.optional("robot_port", robot.robot_port, 0, 65535);
+  r.optional("holdon", robot.holdon);
   r.optional("cycle_ms", robot.cycle_ms, 1, 100);
   if (robot.cycle_ms != 4 && robot.cycle_ms != 12) {
     r.fail_key("cycle_ms", "RSI runs at 4 ms (KRC4 IPO_FAST) or 12 ms (KRC2, IPO)");

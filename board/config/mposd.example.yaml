@@ -16,6 +16,12 @@ robot:
   listen_address: 0.0.0.0   # where mposd receives the controller's <Rob> packets (default 0.0.0.0)
   listen_port: 49152        # UDP port, as in the robot's RSI Ethernet config (default 49152)
   robot_address: 127.0.0.1  # only datagrams from this address are answered (default 127.0.0.1)
+  robot_port: 0             # the controller's UDP source port; 0 learns it when each RSI session
+                            # opens, and any other port of robot_address is foreign (default 0)
+  holdon: false             # HOLDON of the RKorr RECEIVE element in the robot's RSI Ethernet
+                            # config: what the controller does with an answer it did not take in
+                            # time (false: the value is reset; true: the last is repeated). mposd
+                            # keeps its books of what the robot holds by it (default false)
   cycle_ms: 12              # 12 (KRC2, IPO) or 4 (KRC4, IPO_FAST) (default 12)
   sensor_type: ImFree       # the <Sen Type="…"> the controller expects (its SENTYPE) (default ImFree)
   correction_mode: relative # relative: each RKorr adds to the offset; absolute: RKorr is the offset

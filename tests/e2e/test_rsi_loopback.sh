@@ -15,6 +15,9 @@ cycle=$3
 mode=$4
 port=$5
 seconds=${MPOS_E2E_SECONDS:-10}
+# As ROSI learned: absolute mode with HOLDON=1 (a late answer keeps the offset), relative with 0.
+holdon=false
+[ "$mode" = absolute ] && holdon=true
 tmp=$(mktemp -d)
 daemon_pid=
 cleanup() {
@@ -51,6 +54,7 @@ robot:
   cycle_ms: $cycle
   sensor_type: MposTest
   correction_mode: $mode
+  holdon: $holdon
   status_tag: DiO
   done_tag: Out.o1
   fault_tag: Out.o2
@@ -120,7 +124,7 @@ if counts.get("late", 0) > allowed_late:
     problems.append(f"{counts['late']} answers late (allowed on this kernel: {allowed_late})")
 res = 1e-4  # RKorr carries 4 decimals
 first = next(i for i, r in enumerate(rows) if any(float(r[a]) != 0 for a in "XYZ"))
-if first > 3:
+if first > 16:  # a session opens on four packets and moves once its period is measured (8 more)
     problems.append(f"the first correction came only with packet {first}")
 # Each packet adds −Kp·Jᵀ·Δs once (relative: the RKorr itself; absolute: its change). When a
 # stall made compute miss a packet (mposd counts a compute overrun), that packet adds nothing

@@ -7,6 +7,8 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <string>
+#include <string_view>
 #include <thread>
 
 #include "mpos/hal/clock.hpp"
@@ -120,9 +122,11 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   acquisition.configure(5, limits);  // four replayed signals and one from an RSI tag
   acquisition.add_source(&replay);
 
+  // A 1 ms cycle keeps the test short; the robot below keeps it.
   rt::PipelineConfig pc;
   pc.acquisition_period_ns = 1'000'000;
-  pc.rsi.cycle_ns = 4'000'000;
+  pc.rsi.cycle_ns = 1'000'000;
+  pc.rsi.silence_cycles = 100;  // this test is about the heap: a stall of the VM is no silence
   pc.rsi.status_output = 0;
   pc.rsi.done_output = 1;
   pc.rsi.fault_output = 2;
@@ -146,7 +150,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   // The default (predictive) controller, open loop on a replay: a tiny gain keeps the offset
   // far from its limit.
   model.params.gain = 1e-4;
-  model.params.cycle_s = 0.004;
+  model.params.cycle_s = 0.001;
   model.params.max_offset_mm = 500.0;
   pipeline.publish_model(model);
   // First a training motion (its trace rows go through their ring), then tracking.
@@ -162,14 +166,17 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   rt::set_loop_hooks(&start_counting, &stop_counting);
   pipeline.start();
 
-  // The robot: a packet, then its answer, as fast as they come.
+  // The robot: a packet every millisecond, its answer awaited until the next is due, and
+  // Delay.D counting the answers that did not come in time, as a controller does.
   net::UdpSocket robot(net::make_endpoint("127.0.0.1", 0));
   const net::Endpoint mposd = link.local();
   char rx[4096];
   std::uint64_t answered = 0;
+  std::uint64_t missed = 0;
+  std::int64_t due = monotonic_ns();
   // At least 10 500 packets, and at least 2000 of them while tracking; the compute thread may
-  // step less often than packets come (several share a wake-up when they come this fast), so
-  // the training motion's 545 steps may take more packets on a loaded machine.
+  // step less often than packets come on a loaded machine, so the training motion's 545 steps
+  // may take more packets.
   constexpr std::uint64_t kCycles = 10'500;
   constexpr std::uint64_t kTrackingCycles = 2'000;
   constexpr std::uint64_t kMaxCycles = 200'000;
@@ -191,16 +198,31 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
       ++training_rows;
     }
     char tx[256];
-    const int n = std::snprintf(tx, sizeof tx,
-                                "<Rob Type=\"KUKA\"><RIst X=\"1000\" Y=\"0\" Z=\"800\" A=\"0\" "
-                                "B=\"0\" C=\"0\"/><AK A1=\"%llu\"/><IPOC>%llu</IPOC></Rob>",
-                                static_cast<unsigned long long>(ipoc % 7),
-                                static_cast<unsigned long long>(ipoc * 4));
+    const int n = std::snprintf(
+        tx, sizeof tx,
+        "<Rob Type=\"KUKA\"><RIst X=\"1000\" Y=\"0\" Z=\"800\" A=\"0\" B=\"0\" C=\"0\"/>"
+        "<AK A1=\"%llu\"/><Delay D=\"%llu\"/><IPOC>%llu</IPOC></Rob>",
+        static_cast<unsigned long long>(ipoc % 7), static_cast<unsigned long long>(missed),
+        static_cast<unsigned long long>(ipoc));
     ASSERT_TRUE(robot.send_to(tx, static_cast<std::size_t>(n), mposd));
-    std::size_t size = 0;
-    net::Endpoint from;
-    if (robot.receive(rx, sizeof rx, size, from, 50'000'000) == net::RecvStatus::kData) {
-      ++answered;
+    due += 1'000'000;
+    bool taken = false;
+    for (std::int64_t left = due - monotonic_ns(); !taken && left > 0;
+         left = due - monotonic_ns()) {
+      std::size_t size = 0;
+      net::Endpoint from;
+      if (robot.receive(rx, sizeof rx, size, from, left) == net::RecvStatus::kData) {
+        const std::string tag = "<IPOC>" + std::to_string(ipoc) + "</IPOC>";
+        taken = std::string_view(rx, size).find(tag) != std::string_view::npos;
+      }
+    }
+    answered += taken ? 1 : 0;
+    missed += taken ? 0 : 1;
+    const std::int64_t wait = due - monotonic_ns();
+    if (wait > 0) {
+      std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
+    } else if (wait < -50'000'000) {
+      due = monotonic_ns();  // the machine stalled: start the schedule again from now
     }
   }
   const rt::CorrectionCommand while_tracking = pipeline.last_command();
@@ -209,7 +231,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   }
   // A malformed packet goes through the same loop, and the robot going silent too.
   robot.send_to("<Rob><IPOC>", 11, mposd);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   pipeline.stop();
   rt::set_loop_hooks(nullptr, nullptr);
 
