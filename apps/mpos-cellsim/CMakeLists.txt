@@ -5,7 +5,9 @@ add_library(mpos_cellsim_core STATIC
   commands.cpp
   control_server.cpp
   csv_log.cpp
+  net_faults.cpp
   rob_packet.cpp
+  robot_monitor.cpp
   stamped_receive.cpp
   status_json.cpp)
 target_include_directories(mpos_cellsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -22,6 +24,8 @@ if(MPOS_BUILD_TESTS)
   mpos_add_gtest(cellsim_tests
     tests/test_rob_packet.cpp
     tests/test_commands.cpp
+    tests/test_net_faults.cpp
+    tests/test_robot_monitor.cpp
     tests/test_cellsim_process.cpp
     LIBS mpos_cellsim_core)
   target_compile_definitions(cellsim_tests PRIVATE

@@ -28,6 +28,8 @@ constexpr std::size_t kRingSize = 2048;
 // A cycle this far behind its schedule is given up, and the schedule restarts from now.
 constexpr std::int64_t kResyncCycles = 50;
 constexpr std::size_t kMaxRobBytes = 8192;
+// Limit violations logged one by one; the rest are counted in the status.
+constexpr std::uint64_t kLoggedViolations = 10;
 
 void sleep_until(std::int64_t t_ns) {
   const timespec ts{static_cast<time_t>(t_ns / 1'000'000'000),
@@ -136,6 +138,10 @@ CellLoop::CellLoop(const CellSimConfig& config)
                   ? std::span<const std::string>(config.sensor_tags)
                   : std::span<const std::string>(),
               config.request_tag),
+      stray_socket_(net::make_endpoint("0.0.0.0", 0)),
+      foreign_socket_(net::make_endpoint("127.0.0.2", 0)),
+      net_(config.net_seed, static_cast<std::int64_t>(config.cycle_ms) * 1'000'000),
+      monitor_(config.limits, static_cast<double>(config.cycle_ms) / 1000.0),
       ring_(kRingSize),
       rx_(65536),
       readings_(config.cell.geometry.sensors.size(), std::numeric_limits<double>::quiet_NaN()),
@@ -223,13 +229,17 @@ void CellLoop::run() {
       event(line.data());
     }
     while (!stop_.load(std::memory_order_relaxed)) {
-      std::int64_t wake = std::min(next_cycle, next_sensor);
+      std::int64_t wake = std::min({next_cycle, next_sensor, net_.next_flood_ns()});
       if (!delayed_.empty()) {
         wake = std::min(wake, delayed_.front().due_ns);
       }
       sleep_until(wake);
       const std::int64_t now = monotonic_ns();
       send_delayed(now);
+      FloodKind flood = FloodKind::kGarbage;
+      while (net_.take_flood(now, flood)) {
+        send_flood(flood);
+      }
       if (now >= next_cycle) {
         if (now - next_cycle >= cycle_ns_) {
           ++counters_.overruns;
@@ -264,6 +274,7 @@ void CellLoop::run() {
 
 void CellLoop::cycle(std::int64_t scheduled) {
   ipoc_ = config_.first_ipoc + cycle_count_ * static_cast<std::uint64_t>(config_.cycle_ms);
+  cycle_ns_now_ = scheduled;
   drain_answers();
   if (cycle_count_ > 0) {
     Packet& previous = ring_[(cycle_count_ - 1) % kRingSize];
@@ -389,6 +400,12 @@ void CellLoop::judge(Packet& p) {
     counters_.consecutive_late = 0;
     const PoseVector next = config_.relative ? PoseVector(held_ + p.rkorr) : p.rkorr;
     max_step_ = max_step_.cwiseMax((next - held_).cwiseAbs());
+    const std::uint64_t violations = monitor_.report().total();
+    monitor_.taken(held_, next, p.ipoc, cycle_ns_now_);
+    if (monitor_.report().total() > violations && violations < kLoggedViolations) {
+      event("limit violated: the answer to IPOC " + std::to_string(p.ipoc) + " moved the " +
+            "correction from " + pose_text(held_) + " to " + pose_text(next));
+    }
     held_ = next;
     max_total_ = max_total_.cwiseMax(held_.cwiseAbs());
     last_rkorr_ = p.rkorr;
@@ -454,14 +471,12 @@ void CellLoop::apply(const Command& c) {
             " from IPOC " + std::to_string(ipoc_));
       break;
     case CommandKind::kNetLose:
-      lose_left_ = c.count;
-      event("net: the next " + std::to_string(c.count) + " <Rob> packets are lost");
-      break;
     case CommandKind::kNetDelay:
-      delay_left_ = c.count;
-      delay_ms_ = c.delay_ms;
-      event("net: the next " + std::to_string(c.count) + " <Rob> packets go out " +
-            std::to_string(c.delay_ms) + " ms late");
+    case CommandKind::kNetDuplicate:
+    case CommandKind::kNetReorder:
+    case CommandKind::kNetStray:
+    case CommandKind::kNetFlood:
+      event(net_.apply(c, monotonic_ns()) + " (IPOC " + std::to_string(ipoc_) + ")");
       break;
     case CommandKind::kHome:
       begin_home(false, 0.0);
@@ -610,30 +625,39 @@ void CellLoop::send_packet(std::int64_t scheduled) {
     v.sensors = std::span<const double>(readings_);
   }
   v.request = request_;
+  v.nan_as_text = config_.nan_as_text;
   std::array<char, kMaxRobBytes> buf{};
   const std::size_t n = writer_.format(v, buf.data(), buf.size());
   const std::int64_t mono = monotonic_ns();
   const std::int64_t rt = realtime_ns();
   p.due_rt_ns = rt + (scheduled + cycle_ns_ - mono);
   row.sent = true;
-  if (n > 0 && lose_left_ > 0) {
-    --lose_left_;
+  Stray stray;
+  if (n > 0 && net_.take_stray(stray)) {
+    send_stray(v, stray);
+  }
+  const PacketFate fate = net_.next_packet();
+  if (n > 0 && fate.lost) {
     ++counters_.lost;
     row.sent = false;
-  } else if (n > 0 && delay_left_ > 0) {
-    --delay_left_;
+  } else if (n > 0 && fate.delay_ns > 0) {
     ++counters_.delayed;
-    Delayed d{scheduled + static_cast<std::int64_t>(delay_ms_) * 1'000'000, cycle_count_,
-              std::string(buf.data(), n)};
-    const auto at =
-        std::upper_bound(delayed_.begin(), delayed_.end(), d.due_ns,
-                         [](std::int64_t due, const Delayed& other) { return due < other.due_ns; });
-    delayed_.insert(at, std::move(d));
+    for (int copy = 0; copy < fate.copies; ++copy) {
+      Delayed d{scheduled + fate.delay_ns, cycle_count_, std::string(buf.data(), n)};
+      const auto at = std::upper_bound(
+          delayed_.begin(), delayed_.end(), d.due_ns,
+          [](std::int64_t due, const Delayed& other) { return due < other.due_ns; });
+      delayed_.insert(at, std::move(d));
+    }
+    counters_.duplicated += fate.copies > 1 ? 1 : 0;
   } else if (n > 0 && socket_.send_to(buf.data(), n, config_.mposd)) {
     // Stamped before the call: on loopback the answer can arrive before send_to returns.
     p.sent_rt_ns = rt;
     p.on_wire = true;
     ++counters_.packets;
+    if (fate.copies > 1 && socket_.send_to(buf.data(), n, config_.mposd)) {
+      ++counters_.duplicated;
+    }
   } else {
     ++counters_.send_errors;
     row.sent = false;
@@ -658,6 +682,43 @@ void CellLoop::send_delayed(std::int64_t now) {
       ++counters_.send_errors;
     }
     delayed_.pop_front();
+  }
+}
+
+void CellLoop::send_stray(const RobValues& v, const Stray& stray) {
+  RobValues copy = v;
+  const auto offset =
+      static_cast<std::uint64_t>(stray.ipoc_offset < 0 ? -stray.ipoc_offset : stray.ipoc_offset);
+  copy.ipoc = stray.ipoc_offset < 0 ? (v.ipoc > offset ? v.ipoc - offset : 1) : v.ipoc + offset;
+  std::array<char, kMaxRobBytes> buf{};
+  const std::size_t n = writer_.format(copy, buf.data(), buf.size());
+  net::UdpSocket& from = stray.same_port ? socket_ : stray_socket_;
+  if (n > 0 && from.send_to(buf.data(), n, config_.mposd)) {
+    ++counters_.strays;
+  } else {
+    ++counters_.send_errors;
+  }
+}
+
+void CellLoop::send_flood(FloodKind kind) {
+  std::array<char, kMaxRobBytes> buf{};
+  std::size_t n = 0;
+  if (kind == FloodKind::kGarbage) {
+    static constexpr std::string_view kGarbage = "<Rob><IPOC>12</Rob> not RSI\n";
+    n = kGarbage.copy(buf.data(), buf.size());
+  } else {
+    // A well-formed <Rob> that repeats one old IPOC: it can open no session.
+    RobValues v;
+    v.ipoc = config_.first_ipoc;
+    v.rist = cell_.reported_pose();
+    v.rsol = cell_.plant().program_pose();
+    n = writer_.format(v, buf.data(), buf.size());
+  }
+  net::UdpSocket& from = kind == FloodKind::kForeign ? foreign_socket_ : stray_socket_;
+  if (n > 0 && from.send_to(buf.data(), n, config_.mposd)) {
+    ++counters_.flood;
+  } else {
+    ++counters_.send_errors;
   }
 }
 
@@ -712,9 +773,13 @@ void CellLoop::publish(bool wait) {
   s.counters = counters_;
   s.last_latency_ns = last_latency_ns_;
   s.max_latency_ns = max_latency_ns_;
-  s.lose_left = lose_left_;
-  s.delay_left = delay_left_;
-  s.delay_ms = delay_ms_;
+  s.lose_left = net_.lose_left();
+  s.delay_left = net_.delay_left();
+  s.delay_ms = net_.delay_ms();
+  s.duplicate_left = net_.duplicate_left();
+  s.reorder_left = net_.reorder_left();
+  s.flood_left = net_.flood_left();
+  s.monitor = monitor_.report();
   s.program_info = program_;
   {
     const std::unique_lock<std::mutex> lock =

@@ -10,9 +10,12 @@
 //      the correction; a missing RKorr is zero) — or, for a late packet, does what HOLDON says;
 //   3. applies queued control commands (part, fault, net, home, program);
 //   4. advances the plant one cycle with the held correction and samples the sensors;
-//   5. sends the next <Rob> packet (unless RSI is off, or `net lose`/`net delay` intervene);
+//   5. sends the next <Rob> packet (unless RSI is off), as the network faults set it
+//      (net_faults.hpp: lost, late, twice, reordered, with a stray copy);
 //   6. publishes a status snapshot and the CSV row.
-// With --sensors udp it also sends MPSG datagrams at --sensor-hz from the same thread.
+// With --sensors udp it also sends MPSG datagrams at --sensor-hz from the same thread, and
+// `net flood` datagrams as they fall due. Every answer taken is judged by the controller's
+// own correction limits (robot_monitor.hpp).
 //
 // The control side never blocks this thread: commands and snapshots are handed over under
 // mutexes that the cycle thread only ever try_locks (a busy lock postpones the hand-over by a
@@ -32,7 +35,9 @@
 #include "mpos/net/udp_socket.hpp"
 #include "mpos/rsi/reply_layout.hpp"
 #include "mpos/sim/simulated_cell.hpp"
+#include "net_faults.hpp"
 #include "rob_packet.hpp"
+#include "robot_monitor.hpp"
 
 namespace mpos::cellsim {
 
@@ -87,6 +92,8 @@ class CellLoop {
                       std::uint64_t cycle, double seconds);
   void send_packet(std::int64_t scheduled);
   void send_delayed(std::int64_t now);
+  void send_stray(const RobValues& v, const Stray& stray);
+  void send_flood(FloodKind kind);
   void send_sensor_datagram();
   void publish(bool wait = false);  // wait: block for the locks (only at exit)
   void event(std::string line);
@@ -111,6 +118,10 @@ class CellLoop {
   rsi::ReplyLayout layout_;
   RobPacketWriter writer_;
   std::unique_ptr<net::UdpSocket> sensor_socket_;
+  net::UdpSocket stray_socket_;    // another port of the controller's address
+  net::UdpSocket foreign_socket_;  // another address (127.0.0.2)
+  NetFaults net_;
+  RobotMonitor monitor_;
 
   // Cycle-thread state.
   std::vector<Packet> ring_;
@@ -119,6 +130,7 @@ class CellLoop {
   std::vector<double> readings_;
   std::uint64_t cycle_count_ = 0;  // cycles run so far
   std::uint64_t ipoc_ = 0;         // of the current cycle
+  std::int64_t cycle_ns_now_ = 0;  // scheduled time of the current cycle
   std::int64_t start_ns_ = 0;
   std::uint64_t session_ = 0;
   const char* why_ = "";
@@ -153,9 +165,6 @@ class CellLoop {
   int fault_index_ = -1;
   int pause_left_ = 0;            // cycle
   int request_ = 0;               // cycle
-  int lose_left_ = 0;             // cycle
-  int delay_left_ = 0;            // cycle
-  int delay_ms_ = 0;              // cycle
   bool sending_ = false;          // cycle
   bool pausing_ = false;          // cycle
   bool stopped_ = false;          // cycle

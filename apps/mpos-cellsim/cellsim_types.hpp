@@ -13,6 +13,7 @@
 #include "mpos/hal/pose.hpp"
 #include "mpos/net/udp_socket.hpp"
 #include "mpos/sim/simulated_cell.hpp"
+#include "robot_monitor.hpp"
 
 namespace mpos::cellsim {
 
@@ -39,8 +40,11 @@ struct CellSimConfig {
   std::string fault_tag;
   int pause_cycles = 15;  // RSI off during `home`
   PoseVector initial_part = PoseVector::Zero();
-  bool csv = false;     // produce CSV rows
-  int rt_priority = 0;  // SCHED_FIFO priority of the cycle thread; 0: normal
+  bool csv = false;            // produce CSV rows
+  int rt_priority = 0;         // SCHED_FIFO priority of the cycle thread; 0: normal
+  bool nan_as_text = false;    // a NaN sensor is sent as "nan" (else its tag is left out)
+  std::uint64_t net_seed = 1;  // for `net reorder`
+  MonitorLimits limits;        // the controller's own correction limits (0: not checked)
   sim::SimulatedCellConfig cell;
 };
 
@@ -61,7 +65,10 @@ struct Counters {
   std::uint64_t wrong_type = 0;        // answers with another Type (dropped, as a KRC does)
   std::uint64_t malformed = 0;         // datagrams that do not parse as <Sen>
   std::uint64_t lost = 0;              // packets dropped by `net lose`
-  std::uint64_t delayed = 0;           // packets held back by `net delay`
+  std::uint64_t delayed = 0;           // packets held back by `net delay` or `net reorder`
+  std::uint64_t duplicated = 0;        // packets sent twice by `net dup`
+  std::uint64_t strays = 0;            // stray copies sent by `net stray`
+  std::uint64_t flood = 0;             // datagrams sent by `net flood`
   std::uint64_t udp_datagrams = 0;     // MPSG datagrams sent (--sensors udp)
   std::uint64_t overruns = 0;          // cycles the thread started a whole cycle late
   std::uint64_t send_errors = 0;       // datagrams the socket refused to send
@@ -101,6 +108,7 @@ struct Snapshot {
   std::array<double, kMaxCellSensors> sensor_values{};
   std::array<std::uint64_t, kMaxCellSensors> fault_since_ipoc{};  // 0: never changed
   Counters counters;
+  MonitorReport monitor;
   Flags flags;                    // from the latest answer taken
   std::uint64_t applied_seq = 0;  // the last control command the cycle thread has applied
   std::uint64_t ipoc = 0;         // of the latest cycle (sent or not)
@@ -118,6 +126,9 @@ struct Snapshot {
   int lose_left = 0;
   int delay_left = 0;
   int delay_ms = 0;
+  int duplicate_left = 0;
+  int reorder_left = 0;
+  int flood_left = 0;
   bool sending = false;  // RSI on
   bool stopped = false;
 };

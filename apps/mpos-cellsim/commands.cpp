@@ -136,8 +136,46 @@ Command parse_command(std::string_view line, std::span<const std::string> sensor
       c.kind = CommandKind::kNetDelay;
       c.delay_ms = count(w[2], "net delay", 1, 5000);
       c.count = count(w[3], "net delay", 1, 1'000'000);
+    } else if (w.size() >= 2 && w[1] == "dup") {
+      expect_words(w, 3, "net dup N");
+      c.kind = CommandKind::kNetDuplicate;
+      c.count = count(w[2], "net dup", 1, 1'000'000);
+    } else if (w.size() >= 2 && w[1] == "reorder") {
+      expect_words(w, 4, "net reorder N DEPTH");
+      c.kind = CommandKind::kNetReorder;
+      c.count = count(w[2], "net reorder", 1, 1'000'000);
+      c.depth = count(w[3], "net reorder", 1, 50);
+    } else if (w.size() >= 2 && w[1] == "stray") {
+      if (w.size() != 3 && w.size() != 4) {
+        fail("usage: net stray IPOC_OFFSET [same|other]");
+      }
+      c.kind = CommandKind::kNetStray;
+      c.ipoc_offset = static_cast<std::int64_t>(number(w[2], "net stray"));
+      if (static_cast<double>(c.ipoc_offset) != number(w[2], "net stray")) {
+        fail("net stray: the IPOC offset must be a whole number");
+      }
+      if (w.size() == 4 && w[3] != "same" && w[3] != "other") {
+        fail("net stray: '" + w[3] + "' is not same or other");
+      }
+      c.same_port = w.size() == 4 && w[3] == "same";
+    } else if (w.size() >= 2 && w[1] == "flood") {
+      expect_words(w, 5, "net flood garbage|rob|foreign EVERY_MS N");
+      c.kind = CommandKind::kNetFlood;
+      if (w[2] == "garbage") {
+        c.flood = FloodKind::kGarbage;
+      } else if (w[2] == "rob") {
+        c.flood = FloodKind::kRob;
+      } else if (w[2] == "foreign") {
+        c.flood = FloodKind::kForeign;
+      } else {
+        fail("net flood: '" + w[2] + "' is not garbage, rob or foreign");
+      }
+      c.delay_ms = count(w[3], "net flood", 1, 1000);
+      c.count = count(w[4], "net flood", 1, 1'000'000);
     } else {
-      fail("usage: net lose N | net delay MS N");
+      fail(
+          "usage: net lose N | net delay MS N | net dup N | net reorder N DEPTH | net stray "
+          "IPOC_OFFSET [same|other] | net flood garbage|rob|foreign EVERY_MS N");
     }
   } else if (verb == "home") {
     expect_words(w, 1, "home");
@@ -159,7 +197,8 @@ Command parse_command(std::string_view line, std::span<const std::string> sensor
     c.kind = CommandKind::kQuit;
   } else {
     fail("unknown request '" + verb +
-         "' (status, part, fault, net lose, net delay, home, teach, program position, wait, quit)");
+         "' (status, part, fault, net lose, net delay, net dup, net reorder, net stray, net flood, "
+         "home, teach, program position, wait, quit)");
   }
   return c;
 }

@@ -1,7 +1,9 @@
 #pragma once
 // The cell simulator's control requests, one text line each (see main.cpp's help):
 //   status | part DX DY DZ DA DB DC | fault SENSOR dead|freeze|nan|ok | net lose N |
-//   net delay MS N | home | teach | program position [TIMEOUT_S] | wait [TIMEOUT_S] | quit
+//   net delay MS N | net dup N | net reorder N DEPTH | net stray IPOC_OFFSET [same|other] |
+//   net flood garbage|rob|foreign EVERY_MS N | home | teach | program position [TIMEOUT_S] |
+//   wait [TIMEOUT_S] | quit
 
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +23,10 @@ enum class CommandKind {
   kFault,
   kNetLose,
   kNetDelay,
+  kNetDuplicate,  // the next `count` packets go out twice
+  kNetReorder,    // the next `count` packets each held back 0..`depth` cycles, at random
+  kNetStray,      // one copy of the next packet with IPOC + `ipoc_offset`
+  kNetFlood,      // `count` datagrams of `flood` every `delay_ms`
   kHome,
   kTeach,
   kProgramPosition,
@@ -31,13 +37,23 @@ enum class CommandKind {
 inline constexpr double kDefaultProgramTimeoutS = 30.0;
 inline constexpr double kDefaultWaitTimeoutS = 60.0;
 
+enum class FloodKind {
+  kGarbage,  // datagrams that are not RSI, from another port of the controller's address
+  kRob,      // <Rob> packets repeating one IPOC, from another port of its address
+  kForeign,  // <Rob> packets from another address (127.0.0.2)
+};
+
 struct Command {
   CommandKind kind = CommandKind::kStatus;
   PoseVector part = PoseVector::Zero();  // kPart: mm, deg
   std::size_t sensor = 0;                // kFault: index into the sensor names
   sim::SensorFault fault = sim::SensorFault::kNone;
-  int count = 0;          // kNetLose, kNetDelay: packets
-  int delay_ms = 0;       // kNetDelay
+  int count = 0;                 // kNetLose, kNetDelay, kNetDuplicate, kNetReorder, kNetFlood
+  int delay_ms = 0;              // kNetDelay; kNetFlood: the interval
+  int depth = 0;                 // kNetReorder: cycles
+  std::int64_t ipoc_offset = 0;  // kNetStray
+  bool same_port = false;        // kNetStray: from the controller's own port
+  FloodKind flood = FloodKind::kGarbage;
   double timeout_s = 0;   // kProgramPosition, kWait
   std::uint64_t seq = 0;  // set when queued for the cycle thread
 };

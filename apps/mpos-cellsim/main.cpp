@@ -39,6 +39,12 @@ constexpr const char* kRequests = R"(Control requests (mpos-cellsim ctl --contro
                                (its RSI tag is left out of <Rob>); from the next cycle
   net lose N                   the next N <Rob> packets are not sent (IPOC still advances)
   net delay MS N               the next N <Rob> packets go out MS ms late
+  net dup N                    the next N <Rob> packets arrive twice
+  net reorder N DEPTH          the next N <Rob> packets are each held back 0..DEPTH cycles
+  net stray OFFSET [same|other]  one copy of the next packet with IPOC + OFFSET, from another
+                               port (other, the default) or the controller's own (same)
+  net flood garbage|rob|foreign MS N  N datagrams, one every MS ms: not RSI, or a <Rob> with one
+                               old IPOC, from another port; or a <Rob> from 127.0.0.2
   home                         RSI off, the robot program moves to the nominal pose, RSI on
                                again after --pause-cycles (a new session)
   teach                        the tool's pose relative to the part now is the reference
@@ -368,6 +374,23 @@ int run(int argc, char** argv) {
                  "SCHED_FIFO priority of the cycle thread (0: normal scheduling)")
       ->capture_default_str()
       ->check(CLI::Range(0, 99));
+  app.add_option("--nan-as-text", cfg.nan_as_text,
+                 "Send a NaN sensor reading as \"nan\" (default: leave its tag out)")
+      ->capture_default_str();
+  const auto limit = [&app](const char* name, double& value, const char* what) {
+    app.add_option(name, value, what)->capture_default_str()->check(CLI::NonNegativeNumber);
+  };
+  limit("--limit-step-mm", cfg.limits.step_mm,
+        "The controller's limit on one answer's change of X/Y/Z, mm (0: none)");
+  limit("--limit-step-deg", cfg.limits.step_deg, "The same for A/B/C, deg (0: none)");
+  limit("--limit-speed-mm-s", cfg.limits.speed_mm_s,
+        "One answer's change over the cycle, mm/s (0: none)");
+  limit("--limit-speed-deg-s", cfg.limits.speed_deg_s, "The same for A/B/C, deg/s (0: none)");
+  limit("--limit-rate-mm-s", cfg.limits.rate_mm_s,
+        "Change summed over any one second, mm (0: none)");
+  limit("--limit-rate-deg-s", cfg.limits.rate_deg_s, "The same for A/B/C, deg (0: none)");
+  limit("--limit-offset-mm", cfg.limits.offset_mm, "The whole correction held, mm (0: none)");
+  limit("--limit-offset-deg", cfg.limits.offset_deg, "The same for A/B/C, deg (0: none)");
   app.add_option("--seed", seed, "Seed of the mechanics, repeatability and sensor noise")
       ->capture_default_str();
 
@@ -409,6 +432,7 @@ int run(int argc, char** argv) {
   }
   cfg.csv = !csv_path.empty();
   cfg.cell.seed = seed;
+  cfg.net_seed = seed;
   cfg.cell.robot.delay_cycles = delay_cycles;
   cfg.cell.robot.lag_s = lag_ms / 1000.0;
   cfg.cell.robot.mechanics.backlash.head<3>().setConstant(backlash_mm);

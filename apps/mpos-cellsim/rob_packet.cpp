@@ -116,13 +116,15 @@ std::size_t RobPacketWriter::format(const RobValues& v, char* buffer,
     if (tag >= sensor_tags_) {
       return true;
     }
-    return with_sensors && std::isfinite(v.sensors[tag]);
+    return with_sensors && (v.nan_as_text || std::isfinite(v.sensors[tag]));
   };
   const auto value = [&](Out& out, std::size_t tag) {
     if (tag >= sensor_tags_) {
       out.integer(v.request);
-    } else {
+    } else if (std::isfinite(v.sensors[tag])) {
       out.fixed4(v.sensors[tag]);
+    } else {
+      out.text("nan");
     }
   };
 

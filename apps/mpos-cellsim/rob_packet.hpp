@@ -9,8 +9,9 @@
 // (Precision = 4), the request flag is an integer.
 //
 // A NaN sensor value is sent by leaving its tag out (and the element, when all of its
-// attributes are left out): mposd's parser refuses non-finite numbers, and a real controller's
-// analog input cannot be NaN, so an absent tag is the nearest thing the wire can carry.
+// attributes are left out): a real controller's analog input cannot be NaN, so an absent tag
+// is the nearest thing the wire can carry. With nan_as_text it is written as "nan" instead, as
+// a DOUBLE signal computed in the robot's RSI context from a broken input would be.
 
 #include <cstddef>
 #include <cstdint>
@@ -30,6 +31,7 @@ struct RobValues {
   std::int64_t delay = 0;                // Delay.D: late answers in this session
   std::span<const double> sensors;       // one per sensor tag; empty: no sensor tags sent
   int request = 0;                       // the request tag's value (when configured)
+  bool nan_as_text = false;              // a NaN sensor value is written "nan", not left out
 };
 
 class RobPacketWriter {

@@ -1,6 +1,8 @@
 #include "status_json.hpp"
 
+#include <array>
 #include <cmath>
+#include <utility>
 
 namespace mpos::cellsim {
 
@@ -23,6 +25,27 @@ Json micros(std::int64_t ns) {
 }
 
 double max_translation(const PoseVector& p) { return p.head<3>().cwiseAbs().maxCoeff(); }
+
+// The controller's own limit checks: per kind the violations, the largest value seen and the
+// limit (0: not checked), for X/Y/Z (mm) and A/B/C (deg).
+Json monitor_json(const MonitorReport& r, const MonitorLimits& l) {
+  const std::array<std::pair<double, double>, 4> limits{{{l.step_mm, l.step_deg},
+                                                         {l.speed_mm_s, l.speed_deg_s},
+                                                         {l.rate_mm_s, l.rate_deg_s},
+                                                         {l.offset_mm, l.offset_deg}}};
+  Json j;
+  j["violations"] = r.total();
+  for (std::size_t k = 0; k < limits.size(); ++k) {
+    j[to_string(static_cast<Violation>(k))] = {{"violations", r.count[k]},
+                                               {"worst_mm", r.worst_mm[k]},
+                                               {"worst_deg", r.worst_deg[k]},
+                                               {"limit_mm", limits[k].first},
+                                               {"limit_deg", limits[k].second}};
+  }
+  j["first"] =
+      r.total() == 0 ? Json(nullptr) : Json({{"kind", to_string(r.first)}, {"ipoc", r.first_ipoc}});
+  return j;
+}
 
 }  // namespace
 
@@ -79,11 +102,17 @@ nlohmann::ordered_json status_json(const Snapshot& s, const std::vector<std::str
                    {"malformed", c.malformed},
                    {"lost", c.lost},
                    {"delayed", c.delayed},
+                   {"duplicated", c.duplicated},
+                   {"strays", c.strays},
+                   {"flood", c.flood},
                    {"udp_datagrams", c.udp_datagrams},
                    {"overruns", c.overruns},
                    {"send_errors", c.send_errors}};
   j["latency_us"] = {{"last", micros(s.last_latency_ns)}, {"max", micros(s.max_latency_ns)}};
-  j["net"] = {{"lose_left", s.lose_left}, {"delay_left", s.delay_left}, {"delay_ms", s.delay_ms}};
+  j["net"] = {{"lose_left", s.lose_left},       {"delay_left", s.delay_left},
+              {"delay_ms", s.delay_ms},         {"duplicate_left", s.duplicate_left},
+              {"reorder_left", s.reorder_left}, {"flood_left", s.flood_left}};
+  j["monitor"] = monitor_json(s.monitor, config.limits);
   const ProgramInfo& p = s.program_info;
   Json program = {{"state", std::string(to_string(p.state))},
                   {"reason", p.reason},

@@ -69,9 +69,8 @@ const char* event_name(rt::RtEvent::Kind k) {
 }  // namespace
 
 Daemon::Daemon(config::DaemonConfig cfg)
-    : cfg_(std::move(cfg)), log_throttle_([](const std::string& line) {
-        std::cerr << "mposd: " << line << "\n";
-      }) {
+    : cfg_(std::move(cfg)),
+      log_throttle_([](const std::string& line) { std::cerr << "mposd: " << line << "\n"; }) {
   rt::RtProcessSettings proc;
   proc.lock_memory = cfg_.rt.lock_memory;
   proc.hold_cpu_dma_latency = cfg_.rt.cpu_dma_latency;

@@ -34,8 +34,8 @@ struct RobotConfig {
   std::string robot_address = "127.0.0.1";  // only packets from this address are answered
   int robot_port = 0;   // the controller's UDP port; 0: learned when each RSI session opens
   bool holdon = false;  // HOLDON of the RKorr channel in the robot's RSI config
-  int cycle_ms = 12;                        // 4 (KRC4 IPO_FAST) or 12 (KRC2 / IPO)
-  std::string sensor_type = "ImFree";       // <Sen Type="…">, as in the robot's RSI config
+  int cycle_ms = 12;    // 4 (KRC4 IPO_FAST) or 12 (KRC2 / IPO)
+  std::string sensor_type = "ImFree";  // <Sen Type="…">, as in the robot's RSI config
   CorrectionMode mode = CorrectionMode::kRelative;
   int silence_cycles = 10;  // the robot is gone after this many cycles without a packet
   std::vector<Dof> dofs{Dof::X, Dof::Y, Dof::Z};  // RKorr components mposd drives

@@ -6,8 +6,7 @@ namespace {
 constexpr std::int64_t kSecondNs = 1'000'000'000;
 }  // namespace
 
-void LogThrottle::event(Kind kind, std::int64_t now_ns, const std::string& line,
-                        const char* what) {
+void LogThrottle::event(Kind kind, std::int64_t now_ns, const std::string& line, const char* what) {
   Window& w = windows_[kind];
   if (w.open && now_ns - w.started_ns >= kSecondNs) {
     flush(now_ns);

@@ -30,9 +30,9 @@ std::int64_t arrival_monotonic_ns(msghdr& msg) noexcept {
     if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
       timespec stamp{};
       std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
-      const std::int64_t age = clock_ns(CLOCK_REALTIME) -
-                               (static_cast<std::int64_t>(stamp.tv_sec) * 1'000'000'000 +
-                                stamp.tv_nsec);
+      const std::int64_t age =
+          clock_ns(CLOCK_REALTIME) -
+          (static_cast<std::int64_t>(stamp.tv_sec) * 1'000'000'000 + stamp.tv_nsec);
       return age >= 0 ? now - age : now;  // a clock step backwards: no better time than now
     }
   }

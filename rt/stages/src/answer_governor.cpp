@@ -24,8 +24,8 @@ AnswerGovernor::AnswerGovernor(const GovernorLimits& limits) noexcept : limits_(
     step_cap_[d] = digits_within(rot ? limits.max_step_deg : limits.max_step_mm, limits.resolution);
     offset_cap_[d] =
         digits_within(rot ? limits.max_offset_deg : limits.max_offset_mm, limits.resolution);
-    rate_cap_[d] = digits_within(rot ? limits.max_rate_deg_s : limits.max_rate_mm_s,
-                                 limits.resolution);
+    rate_cap_[d] =
+        digits_within(rot ? limits.max_rate_deg_s : limits.max_rate_mm_s, limits.resolution);
   }
 }
 
@@ -36,8 +36,9 @@ PoseVector AnswerGovernor::to_units(const Digits& d) const noexcept {
 Digits AnswerGovernor::to_digits(const PoseVector& v) const noexcept {
   Digits out;
   for (Eigen::Index d = 0; d < 6; ++d) {
-    out[d] = std::isfinite(v[d]) ? static_cast<std::int64_t>(std::llround(v[d] / limits_.resolution))
-                                 : 0;
+    out[d] = std::isfinite(v[d])
+                 ? static_cast<std::int64_t>(std::llround(v[d] / limits_.resolution))
+                 : 0;
   }
   return out;
 }
@@ -59,9 +60,7 @@ Digits AnswerGovernor::next(const Digits& held, const PoseVector& target, std::i
   if (count_ == kRateWindow) {
     return held;  // a second's worth of answers and more: the robot sends faster than allowed
   }
-  const std::int64_t period =
-      period_ns > 0 ? std::min(period_ns, limits_.cycle_ns) : limits_.cycle_ns;
-  const double seconds = static_cast<double>(period) * 1e-9;
+  const double seconds = static_cast<double>(period_ns) * 1e-9;
   Digits next = held;
   Digits moved = Digits::Zero();
   for (Eigen::Index d = 0; d < 6; ++d) {

@@ -29,9 +29,9 @@ void PacketPeriod::add(std::int64_t received_ns, std::uint64_t steps) noexcept {
   const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(count_ / 2);
   std::nth_element(sorted.begin(), middle, sorted.begin() + static_cast<std::ptrdiff_t>(count_));
   period_ns_ = *middle;
-  const bool off = period_ns_ * 10 < cycle_ns_ * 7 || period_ns_ * 10 > cycle_ns_ * 13;
-  off_run_ = off ? off_run_ + 1 : 0;
-  on_run_ = off ? 0 : on_run_ + 1;
+  const bool is_off = off(period_ns_);
+  off_run_ = is_off ? off_run_ + 1 : 0;
+  on_run_ = is_off ? 0 : on_run_ + 1;
   if (off_run_ >= kIntervals) {
     mismatch_ = true;
   } else if (on_run_ >= kIntervals) {

@@ -8,7 +8,6 @@ GovernorLimits governor_limits(const RsiParams& p) {
   GovernorLimits g;
   g.resolution = p.resolution;
   g.dof_mask = p.dof_mask;
-  g.cycle_ns = p.cycle_ns;
   g.max_step_mm = p.max_step_mm;
   g.max_step_deg = p.max_step_deg;
   g.max_speed_mm_s = p.max_speed_mm_s;
@@ -24,9 +23,7 @@ bool moving(LoopState s) {
   return s == LoopState::kPositioning || s == LoopState::kTracking || s == LoopState::kTraining;
 }
 
-void bump(std::atomic<std::uint64_t>& counter) {
-  counter.fetch_add(1, std::memory_order_relaxed);
-}
+void bump(std::atomic<std::uint64_t>& counter) { counter.fetch_add(1, std::memory_order_relaxed); }
 
 }  // namespace
 
@@ -143,7 +140,7 @@ void RsiAnswerer::answer(const RobotInput& in, const PacketOutcome& outcome,
     const bool may_move = latest.session == session_id_ && moving(latest.state) &&
                           fault() == LinkFault::kNone && period_.ready();
     const Digits next =
-        may_move ? governor_.next(held, latest.offset, period_.period_ns(), in.arrival_ns) : held;
+        may_move ? governor_.next(held, latest.offset, period_.pacing_ns(), in.arrival_ns) : held;
     const Digits rkorr = p_.relative ? Digits(next - held) : next;
     books_.sent(rkorr);
     out.correction = governor_.to_units(rkorr);

@@ -8,8 +8,7 @@ namespace {
 
 using test::FakeController;
 
-CorrectionCommand command(std::uint64_t session, double x,
-                          LoopState state = LoopState::kTracking) {
+CorrectionCommand command(std::uint64_t session, double x, LoopState state = LoopState::kTracking) {
   CorrectionCommand c;
   c.session = session;
   c.offset[0] = x;
@@ -154,7 +153,7 @@ TEST(RsiAnswer, PacesABacklogAtTheStepLimitAndTheSpeedLimit) {
   EXPECT_DOUBLE_EQ(l.out.correction[0], 0.5);
   l.exchange(command(1, 0.8));
   EXPECT_NEAR(l.out.correction[0], 0.3, 1e-12);  // the rest follows, nothing is lost
-  p.max_speed_mm_s = 10.0;                        // 0.04 mm per 4 ms packet
+  p.max_speed_mm_s = 10.0;                       // 0.04 mm per 4 ms packet
   Link slow(p);
   slow.open();
   for (int i = 0; i < 5; ++i) {
@@ -436,7 +435,7 @@ TEST(RsiAnswer, RelativeModeSendsAgainWhatTheRobotDidNotTake) {
     l.open();
     l.exchange(command(1, 0.1));
     l.exchange(command(1, 0.2), false);  // late: HOLDON=0 adds nothing, HOLDON=1 0.1 again
-    l.robot.lose();                       // one lost on the way: likewise
+    l.robot.lose();                      // one lost on the way: likewise
     l.exchange(command(1, 0.2));
     l.exchange(command(1, 0.2));
     EXPECT_NEAR(l.held_mm(), 0.2, 1e-12) << holdon;

@@ -3,8 +3,8 @@
 // offset the compute stage wants, the correction the robot will hold after this answer, within
 // every configured limit as the robot will see it:
 //   step    at most max_step per packet,
-//   speed   at most max_speed over the robot's real packet period (the shorter of it and the
-//           configured cycle),
+//   speed   at most max_speed over the period the robot's packets are judged to come at
+//           (packet_period.hpp: the configured cycle, or less when the robot is faster),
 //   rate    at most max_rate of correction within any one second (every answer sent counts,
 //           taken or not, so a resent correction is never under-counted),
 //   offset  never beyond ±max_offset in total.
@@ -25,7 +25,6 @@ namespace mpos::rt {
 struct GovernorLimits {
   double resolution = 1e-4;  // mm or deg per wire digit
   std::uint8_t dof_mask = 0x07;
-  std::int64_t cycle_ns = 12'000'000;
   double max_step_mm = 0.5;
   double max_step_deg = 0.05;
   double max_speed_mm_s = 10.0;
@@ -45,8 +44,7 @@ class AnswerGovernor {
   explicit AnswerGovernor(const GovernorLimits& limits) noexcept;
 
   // The correction the robot should hold after this answer (digits), moving from `held`
-  // towards `target` (mm, deg). period_ns: the measured packet period (0: unknown, then the
-  // configured cycle is used).
+  // towards `target` (mm, deg), over a packet period of period_ns.
   Digits next(const Digits& held, const PoseVector& target, std::int64_t period_ns,
               std::int64_t now_ns) noexcept;
 

@@ -58,10 +58,10 @@ struct CorrectionCommand {
   PoseVector delta_r = PoseVector::Zero();  // Δr = Jᵀ·Δs of this cycle, for telemetry
   LoopState state = LoopState::kIdle;
   FaultCode fault = FaultCode::kNone;
-  std::uint8_t fault_detail = 0;      // the signal or DOF index the fault names
-  std::uint64_t invalid_mask = 0;     // bit i: model signal i is invalid this cycle
-  std::uint8_t model_variant = 0;     // kFullModelVariant, 1 + i (without signal i), or the mask's
-  std::uint64_t ipoc = 0;             // of the newest robot packet when this was computed
+  std::uint8_t fault_detail = 0;   // the signal or DOF index the fault names
+  std::uint64_t invalid_mask = 0;  // bit i: model signal i is invalid this cycle
+  std::uint8_t model_variant = 0;  // kFullModelVariant, 1 + i (without signal i), or the mask's
+  std::uint64_t ipoc = 0;          // of the newest robot packet when this was computed
   // What the robot held before that packet's answer (the RSI stage's books), and whether the
   // link lets it move.
   PoseVector robot_applied = PoseVector::Zero();

@@ -3,11 +3,16 @@
 // over the time the robot really takes per packet, and a robot that sends every 4 ms against a
 // configuration of 12 ms (or the other way round) is found out and named. No heap, no I/O.
 //
-// The period is the median of the last kIntervals intervals per IPOC step, so a scheduling
-// stall that delivers three packets at once moves it by nothing. It counts as wrong when it
-// is outside ±30 % of the configured cycle for kIntervals packets in a row (KUKA's cycles are
-// 4 and 12 ms: a wrong one is off by a factor of three), and right again after as many in
-// tolerance.
+// The period is the median of the last kIntervals intervals per IPOC step, from the kernel's
+// arrival stamps, so a scheduling stall that delivers three packets at once moves it by
+// nothing. It counts as wrong when it is more than 10 % off the configured cycle for
+// kIntervals packets in a row (KUKA's cycles are 4 and 12 ms: a wrong one is off by a factor
+// of three; the median on a loaded development VM is within 1 %), and right again after as many
+// within.
+// What corrections are paced by: the configured cycle while the period agrees with it (a
+// controller's cycle is exact; the median only carries timing noise), else 90 % of the median,
+// so a robot faster than configured is never driven faster than the limits, even before the
+// mismatch is declared.
 
 #include <array>
 #include <cstddef>
@@ -29,8 +34,16 @@ class PacketPeriod {
   bool ready() const noexcept { return count_ >= kMinIntervals; }
   std::int64_t period_ns() const noexcept { return period_ns_; }  // 0 until ready
   bool mismatch() const noexcept { return mismatch_; }
+  // The period a correction per packet is judged over (see above).
+  std::int64_t pacing_ns() const noexcept {
+    return ready() && off(period_ns_) ? period_ns_ * 9 / 10 : cycle_ns_;
+  }
 
  private:
+  bool off(std::int64_t period) const noexcept {
+    return period * 10 < cycle_ns_ * 9 || period * 10 > cycle_ns_ * 11;
+  }
+
   std::int64_t cycle_ns_;
   std::array<std::int64_t, kIntervals> intervals_{};
   std::size_t head_ = 0;

@@ -51,12 +51,12 @@ struct RsiParams {
 
 // Written by the RSI thread only; read anywhere (relaxed).
 struct LinkCounters {
-  std::atomic<std::uint64_t> packets{0};    // packets from the robot's address that parsed
-  std::atomic<std::uint64_t> answers{0};    // replies sent
-  std::atomic<std::uint64_t> late{0};       // replies sent more than a cycle after the packet
-  std::atomic<std::uint64_t> lost{0};       // packets of the session missing by IPOC
-  std::atomic<std::uint64_t> foreign{0};    // datagrams from other addresses or ports
-  std::atomic<std::uint64_t> malformed{0};  // datagrams from the robot that did not parse
+  std::atomic<std::uint64_t> packets{0};     // packets from the robot's address that parsed
+  std::atomic<std::uint64_t> answers{0};     // replies sent
+  std::atomic<std::uint64_t> late{0};        // replies sent more than a cycle after the packet
+  std::atomic<std::uint64_t> lost{0};        // packets of the session missing by IPOC
+  std::atomic<std::uint64_t> foreign{0};     // datagrams from other addresses or ports
+  std::atomic<std::uint64_t> malformed{0};   // datagrams from the robot that did not parse
   std::atomic<std::uint64_t> bad_values{0};  // packets with a value that was not a number
   std::atomic<std::uint64_t> send_errors{0};
   std::atomic<std::uint64_t> restarts{0};         // the robot began a new IPOC sequence
@@ -64,8 +64,8 @@ struct LinkCounters {
   std::atomic<std::uint64_t> duplicates{0};       // an IPOC that came before
   std::atomic<std::uint64_t> out_of_sequence{0};  // in no sequence of the session
   std::atomic<std::uint64_t> opening{0};          // answered while a session opened
-  std::atomic<std::uint64_t> silences{0};  // no packet of the session for silence_cycles
-  std::atomic<std::uint64_t> resumed{0};   // back after a silence, the same session
+  std::atomic<std::uint64_t> silences{0};         // no packet of the session for silence_cycles
+  std::atomic<std::uint64_t> resumed{0};          // back after a silence, the same session
   std::atomic<std::uint64_t> max_answer_ns{0};
   std::atomic<std::int64_t> period_ns{0};  // the robot's measured packet period
   std::atomic<std::int64_t> delay{0};      // its Delay.D, as last read

@@ -102,8 +102,8 @@ class RsiSession {
   std::uint16_t port_ = 0;
   std::uint64_t newest_ = 0;
   std::uint64_t step_ = 0;
-  std::uint64_t seen_ = 0;   // bit k: the packet k steps before the newest was seen
-  std::uint64_t span_ = 0;   // steps since the session opened (capped at kWindow)
+  std::uint64_t seen_ = 0;  // bit k: the packet k steps before the newest was seen
+  std::uint64_t span_ = 0;  // steps since the session opened (capped at kWindow)
   Run run_;
 };
 
