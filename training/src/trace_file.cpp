@@ -81,6 +81,7 @@ class TraceParser {
   explicit TraceParser(const std::string& source) : source_(source) {}
 
   Trace parse(std::string_view text) {
+    check_bytes(text);
     LineReader lines(text);
     std::string_view line;
     if (!lines.next(line) || trim(line) != kTraceMagic) {
@@ -117,6 +118,26 @@ class TraceParser {
  private:
   [[noreturn]] void fail(std::size_t line, std::size_t column, const std::string& what) const {
     throw FileError(source_, line, column, what);
+  }
+
+  // Bytes that no trace has, named before the parser would trip over them: a byte-order mark
+  // (Windows editors and spreadsheets save one) and NUL (a binary file, or a file system's zeros
+  // after a crash).
+  void check_bytes(std::string_view text) const {
+    if (text.starts_with("\xEF\xBB\xBF")) {
+      fail(1, 1, "UTF-8 byte-order mark: save the file without BOM");
+    }
+    if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
+      fail(1, 1, "UTF-16 byte-order mark: save the file as UTF-8 without BOM");
+    }
+    const std::size_t nul = text.find('\0');
+    if (nul != std::string_view::npos) {
+      const std::string_view before = text.substr(0, nul);
+      const std::size_t newline = before.rfind('\n');
+      fail(1 + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n')),
+           newline == std::string_view::npos ? nul + 1 : nul - newline,
+           "NUL byte: not a text file (a damaged or binary file?)");
+    }
   }
 
   void read_metadata_line(std::string_view line, std::size_t n) {

@@ -202,6 +202,24 @@ TEST(TraceFile, WriteIsAtomicAndLeavesNoTemporaryFile) {
   std::filesystem::remove_all(dir);
 }
 
+// kGood's data rows are lines 9 and 10; line 11 is where the end line goes.
+const std::string kEnd = "# end: 2 rows\n";
+
+TEST(TraceFile, RejectsAByteOrderMarkNamingIt) {
+  expect_error("\xEF\xBB\xBF" + kGood, 1, 1, "UTF-8 byte-order mark: save the file without BOM");
+  expect_error(std::string("\xFF\xFE#\0", 4), 1, 1, "UTF-16 byte-order mark");
+}
+
+TEST(TraceFile, RejectsANulByteNamingLineAndColumn) {
+  std::string in_row = kGood + kEnd;
+  in_row[in_row.find("61.21") + 2] = '\0';  // line 9, column 26
+  expect_error(in_row, 9, 26, "NUL byte");
+  // In a comment, where the parser would not look at the characters.
+  expect_error(with_line(7, std::string("# a comment\0", 12)) + kEnd, 7, 12, "NUL byte");
+  // A file that ends in zeros (as some file systems leave one after a crash).
+  expect_error(kGood + std::string(4, '\0'), 11, 1, "NUL byte");
+}
+
 TEST(TraceFile, WriteRejectsInfiniteSignals) {
   Trace t = parse_trace(kGood, "good.csv");
   t.s(0, 0) = INFINITY;

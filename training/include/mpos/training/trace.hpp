@@ -44,7 +44,8 @@ struct Trace {
 // True for names made of [A-Za-z0-9_.-]+, the rule for signal names.
 bool is_valid_signal_name(std::string_view name);
 
-// Parses the text of a trace. `source` names it in errors. Throws FileError with line and column.
+// Parses the text of a trace. `source` names it in errors. Throws FileError with line and column
+// (also for a byte-order mark or a NUL byte).
 Trace parse_trace(std::string_view text, const std::string& source);
 
 // Reads and parses a trace file. Throws FileError (also for a file that cannot be opened).
