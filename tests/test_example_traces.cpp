@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "mpos/training/file_error.hpp"
 #include "mpos/training/solver.hpp"
 #include "mpos/training/trace.hpp"
 
@@ -9,6 +14,33 @@ namespace mpos {
 namespace {
 
 const std::string kExamples = std::string(MPOS_SOURCE_DIR) + "/training/examples/";
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The example's text up to and with its header row, then its first `rows` data rows, as a
+// copy cut at a row boundary would be.
+std::string first_rows(const std::string& text, std::size_t rows) {
+  std::size_t pos = text.find("\nt,");
+  pos = text.find('\n', pos + 1) + 1;  // after the header row
+  for (std::size_t i = 0; i < rows; ++i) {
+    pos = text.find('\n', pos) + 1;
+  }
+  return text.substr(0, pos);
+}
+
+bool has_warning(const Solution& s, const std::string& text) {
+  for (const std::string& w : s.warnings) {
+    if (w.find(text) != std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
 
 TEST(ExampleTraces, XyzIsWellObservable) {
   const Trace trace = read_trace(kExamples + "xyz.trace.csv");
@@ -45,6 +77,48 @@ TEST(ExampleTraces, RotationAboutYIsFlagged) {
   for (Eigen::Index j = 0; j < 3; ++j) {
     EXPECT_GT(s.r2[j], 0.99) << j;
     EXPECT_FALSE(s.dof_figures[static_cast<std::size_t>(j)].poorly_observable);
+  }
+}
+
+TEST(ExampleTraces, EndWithTheirRowCount) {
+  const std::string xyz = read_text(kExamples + "xyz.trace.csv");
+  const std::string xyzb = read_text(kExamples + "xyzb.trace.csv");
+  const std::string xyz_end = "\n# end: 2750 rows\n";
+  const std::string xyzb_end = "\n# end: 3666 rows\n";
+  ASSERT_GT(xyz.size(), xyz_end.size());
+  ASSERT_GT(xyzb.size(), xyzb_end.size());
+  EXPECT_EQ(xyz.substr(xyz.size() - xyz_end.size()), xyz_end);
+  EXPECT_EQ(xyzb.substr(xyzb.size() - xyzb_end.size()), xyzb_end);
+}
+
+// The reproduction: a copy of xyz.trace.csv cut after 1856 of its 2750 rows solved
+// without a word, to a visibly wrong J.
+TEST(ExampleTraces, ACutCopySolvesWithAWarningThatItMayBeCut) {
+  const std::string text = read_text(kExamples + "xyz.trace.csv");
+  const std::string at_row = first_rows(text, 1856);
+  const Trace cut = parse_trace(at_row, "cut.csv");
+  EXPECT_EQ(cut.samples(), 1856U);
+  const Solution s = solve(cut);
+  EXPECT_TRUE(has_warning(s, "cut.csv: no end line")) << s.warnings.size();
+  EXPECT_TRUE(has_warning(s, "may be cut short"));
+  EXPECT_TRUE(has_warning(s, "1856 data rows"));
+
+  // Cut inside the last field of row 1857: still a number, so still a row.
+  std::string in_field = first_rows(text, 1857);
+  in_field.resize(in_field.size() - 3);  // the newline and the last two digits
+  ASSERT_GT(in_field.rfind(','), at_row.size());
+  const Solution s2 = solve(parse_trace(in_field, "cut2.csv"));
+  EXPECT_TRUE(has_warning(s2, "cut2.csv: no end line")) << s2.warnings.size();
+}
+
+TEST(ExampleTraces, ACutCopyWhoseEndLineSurvivedIsRejectedWithBothCounts) {
+  const std::string text = read_text(kExamples + "xyz.trace.csv");
+  try {
+    parse_trace(first_rows(text, 1856) + "# end: 2750 rows\n", "cut.csv");
+    FAIL() << "accepted 1856 rows under an end line of 2750";
+  } catch (const FileError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("says 2750 rows, but the trace has 1856"), std::string::npos) << what;
   }
 }
 

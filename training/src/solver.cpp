@@ -118,6 +118,8 @@ Solution solve(const Trace& trace, const SolveOptions& options) {
                              std::to_string(excluded) + " of " + std::to_string(k) +
                                  " samples excluded for invalid signal values (" + which + ")");
   }
+  // What reading the trace found (e.g. no end line: it may be cut) comes first.
+  solution.warnings.insert(solution.warnings.begin(), trace.warnings.begin(), trace.warnings.end());
   return solution;
 }
 

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -50,6 +51,37 @@ struct MetadataEntry {
   std::size_t value_column;
 };
 
+// A "# key: value" line taken apart: where the key starts and where the value starts (0-based).
+struct KeyValue {
+  std::string_view key;
+  std::size_t key_pos;
+  std::size_t value_pos;
+};
+
+// The key and value of a comment line that has the form "# key: value"; nullopt for any other.
+std::optional<KeyValue> split_key_value(std::string_view line) {
+  std::size_t pos = 1;
+  while (pos < line.size() && line[pos] == ' ') {
+    ++pos;
+  }
+  const std::size_t colon = line.find(':', pos);
+  if (colon == std::string_view::npos || colon == pos) {
+    return std::nullopt;
+  }
+  const std::string_view key = line.substr(pos, colon - pos);
+  if (!is_valid_signal_name(key)) {
+    return std::nullopt;
+  }
+  std::size_t value_pos = colon + 1;
+  while (value_pos < line.size() && line[value_pos] == ' ') {
+    ++value_pos;
+  }
+  return KeyValue{key, pos, value_pos};
+}
+
+// The key of the last line, `# end: N rows`.
+constexpr std::string_view kEndKey = "end";
+
 // Reads the text line by line, keeping the 1-based line number; strips a trailing CR.
 class LineReader {
  public:
@@ -88,14 +120,25 @@ class TraceParser {
       fail(1, 1, std::string("expected the first line to be '") + kTraceMagic + "'");
     }
     bool header_seen = false;
+    std::size_t end_line = 0;  // the line number of `# end: N rows`, once read
     while (lines.next(line)) {
       const std::size_t n = lines.number();
+      if (end_line != 0) {
+        fail(n, 1,
+             "nothing may follow the end line (line " + std::to_string(end_line) +
+                 ") but its newline; found " +
+                 (trim(line).empty() ? std::string("an empty line")
+                                     : "'" + std::string(line.substr(0, 40)) + "'"));
+      }
       if (trim(line).empty()) {
         continue;
       }
       if (line.front() == '#') {
         if (!header_seen) {
           read_metadata_line(line, n);
+        } else if (const auto kv = split_key_value(line); kv && kv->key == kEndKey) {
+          read_end_line(line, *kv, n);
+          end_line = n;
         }
         continue;
       }
@@ -111,6 +154,12 @@ class TraceParser {
       apply_metadata(lines.number() + 1);
       fail(lines.number() + 1, 0,
            "expected the header row " + expected_header_text() + ", found the end of the file");
+    }
+    if (end_line == 0) {
+      trace_.warnings.push_back(
+          source_ + ": no end line ('# end: N rows'): the file may be cut short (" +
+          std::to_string(rows_) + " data rows read, up to line " + std::to_string(lines.number()) +
+          "); traces written by mpos end with one");
     }
     return finish();
   }
@@ -142,30 +191,43 @@ class TraceParser {
 
   void read_metadata_line(std::string_view line, std::size_t n) {
     // "# key: value"; anything else after '#' is a comment.
-    std::size_t pos = 1;
-    while (pos < line.size() && line[pos] == ' ') {
-      ++pos;
-    }
-    const std::size_t colon = line.find(':', pos);
-    if (colon == std::string_view::npos || colon == pos) {
+    const auto kv = split_key_value(line);
+    if (!kv) {
       return;
     }
-    const std::string_view key = line.substr(pos, colon - pos);
-    if (!is_valid_signal_name(key)) {
-      return;
+    const std::string key(kv->key);
+    if (key == kEndKey) {
+      fail(n, kv->key_pos + 1,
+           "'end' is not a metadata key: '# end: N rows' is the last line of a trace, after its "
+           "data rows");
     }
-    if (metadata_.count(std::string(key)) != 0) {
-      fail(n, pos + 1,
-           "metadata key '" + std::string(key) + "' given twice (first on line " +
-               std::to_string(metadata_.at(std::string(key)).line) + ")");
+    if (metadata_.count(key) != 0) {
+      fail(n, kv->key_pos + 1,
+           "metadata key '" + key + "' given twice (first on line " +
+               std::to_string(metadata_.at(key).line) + ")");
     }
-    std::size_t value_pos = colon + 1;
-    while (value_pos < line.size() && line[value_pos] == ' ') {
-      ++value_pos;
+    metadata_.emplace(
+        key, MetadataEntry{std::string(trim(line.substr(kv->value_pos))), n, kv->value_pos + 1});
+    order_.push_back(key);
+  }
+
+  // `# end: N rows`, N the number of data rows above it.
+  void read_end_line(std::string_view line, const KeyValue& kv, std::size_t n) const {
+    const std::string_view value = trim(line.substr(kv.value_pos));
+    std::size_t count = 0;
+    const char* const last = value.data() + value.size();
+    const auto [ptr, ec] = std::from_chars(value.data(), last, count);
+    if (ec != std::errc() ||
+        std::string_view(ptr, static_cast<std::size_t>(last - ptr)) != " rows") {
+      fail(n, 1,
+           "the end line is incomplete or malformed (was the file cut?): expected '# end: " +
+               std::to_string(rows_) + " rows', found '" + std::string(line.substr(0, 60)) + "'");
     }
-    metadata_.emplace(std::string(key),
-                      MetadataEntry{std::string(trim(line.substr(value_pos))), n, value_pos + 1});
-    order_.emplace_back(key);
+    if (count != rows_) {
+      fail(n, kv.value_pos + 1,
+           "the end line says " + std::to_string(count) + " rows, but the trace has " +
+               std::to_string(rows_) + " data rows (rows lost or added after it was written)");
+    }
   }
 
   const MetadataEntry& required(const char* key, std::size_t header_line) const {
@@ -309,6 +371,7 @@ class TraceParser {
       }
       values_.push_back(*x);
     }
+    ++rows_;
   }
 
   Trace finish() {
@@ -329,6 +392,7 @@ class TraceParser {
   std::vector<std::string> order_;
   Trace trace_;
   std::size_t columns_ = 0;
+  std::size_t rows_ = 0;  // data rows read so far
   std::vector<double> values_;
 };
 
@@ -357,7 +421,7 @@ void check_consistent(const Trace& trace) {
     }
   }
   for (const auto& [key, value] : trace.metadata) {
-    if (!is_valid_signal_name(key) || is_required_key(key) ||
+    if (!is_valid_signal_name(key) || is_required_key(key) || key == kEndKey ||
         value.find('\n') != std::string::npos) {
       throw std::invalid_argument("invalid trace metadata key or value '" + key + "'");
     }
@@ -431,6 +495,7 @@ std::string format_trace(const Trace& trace) {
     }
     out += "\n";
   }
+  out += "# " + std::string(kEndKey) + ": " + std::to_string(trace.t.size()) + " rows\n";
   return out;
 }
 

@@ -220,6 +220,67 @@ TEST(TraceFile, RejectsANulByteNamingLineAndColumn) {
   expect_error(kGood + std::string(4, '\0'), 11, 1, "NUL byte");
 }
 
+TEST(TraceFile, WriterEndsTheTraceWithItsRowCount) {
+  const std::string text = format_trace(parse_trace(kGood + kEnd, "good.csv"));
+  ASSERT_GE(text.size(), kEnd.size());
+  EXPECT_EQ(text.substr(text.size() - kEnd.size()), kEnd);
+  EXPECT_EQ(text.find("# end:"), text.size() - kEnd.size());
+  EXPECT_EQ(parse_trace(text, "again.csv").samples(), 2U);
+}
+
+TEST(TraceFile, RejectsAnEndLineThatDisagreesWithTheRows) {
+  expect_error(kGood + "# end: 3 rows\n", 11, 8, "the end line says 3 rows, but the trace has 2");
+  expect_error(kGood + "# end: 0 rows\n", 11, 8, "says 0 rows");
+  // Rows lost from the middle of a file whose end line survived.
+  expect_error(with_line(9, "# (row lost)") + kEnd, 11, 8, "says 2 rows, but the trace has 1");
+}
+
+TEST(TraceFile, RejectsAMalformedOrCutEndLine) {
+  expect_error(kGood + "# end: 2", 11, 1, "expected '# end: 2 rows'");
+  expect_error(kGood + "# end: 2 ro\n", 11, 1, "the end line is incomplete or malformed");
+  expect_error(kGood + "# end: two rows\n", 11, 1, "expected '# end: 2 rows'");
+  expect_error(kGood + "# end: -2 rows\n", 11, 1, "expected '# end: 2 rows'");
+  expect_error(kGood + "# end: 99999999999999999999999 rows\n", 11, 1, "malformed");
+}
+
+TEST(TraceFile, RejectsAnythingAfterTheEndLine) {
+  expect_error(kGood + kEnd + "0.024,999.8,0,800,61.0,49.8,70.1,89.9\n", 12, 1,
+               "nothing may follow the end line (line 11)");
+  expect_error(kGood + kEnd + "# a comment\n", 12, 1, "nothing may follow the end line");
+  expect_error(kGood + kEnd + "\n", 12, 1, "nothing may follow the end line");
+  expect_error(kGood + kEnd + kEnd, 12, 1, "nothing may follow the end line");
+}
+
+TEST(TraceFile, RejectsTheEndLineBeforeTheHeader) {
+  expect_error(with_line(6, "# end: 2 rows") + kEnd, 6, 3, "'end' is not a metadata key");
+}
+
+TEST(TraceFile, AcceptsTheEndLineWithOrWithoutItsNewlineAndWithCrLf) {
+  EXPECT_EQ(parse_trace(kGood + kEnd, "good.csv").samples(), 2U);
+  EXPECT_EQ(parse_trace(kGood + "# end: 2 rows", "good.csv").samples(), 2U);
+  EXPECT_EQ(parse_trace(kGood + "# end: 2 rows\r\n", "good.csv").samples(), 2U);
+  // Comments and blank lines between the rows and the end line are not rows.
+  EXPECT_EQ(parse_trace(kGood + "# late\n\n" + kEnd, "good.csv").samples(), 2U);
+}
+
+TEST(TraceFile, WarnsWithoutTheEndLineThatTheFileMayBeCut) {
+  const Trace t = parse_trace(kGood, "old.csv");
+  EXPECT_EQ(t.samples(), 2U);
+  ASSERT_EQ(t.warnings.size(), 1U);
+  EXPECT_EQ(t.warnings[0],
+            "old.csv: no end line ('# end: N rows'): the file may be cut short (2 data rows read, "
+            "up to line 10); traces written by mpos end with one");
+  EXPECT_TRUE(parse_trace(kGood + kEnd, "good.csv").warnings.empty());
+  // The warning is not written back; the written trace has its end line instead.
+  EXPECT_TRUE(parse_trace(format_trace(t), "again.csv").warnings.empty());
+}
+
+TEST(TraceFile, WriteRejectsEndAsAMetadataKey) {
+  Trace t = parse_trace(kGood + kEnd, "good.csv");
+  t.metadata.emplace_back("end", "2 rows");
+  EXPECT_THROW(format_trace(t), std::invalid_argument);
+}
+
 TEST(TraceFile, WriteRejectsInfiniteSignals) {
   Trace t = parse_trace(kGood, "good.csv");
   t.s(0, 0) = INFINITY;

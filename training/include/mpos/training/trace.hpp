@@ -9,11 +9,15 @@
 //   # nominal_s: 61.2,49.8,70.1,89.9
 //   t,X,Y,Z,s1,s2,s3,s4
 //   0.000,1000.0,0.0,800.0,61.21,49.80,70.09,89.91
+//   # end: 1 rows
 //
 // Lines starting with '#' before the header row are metadata (`key: value`) or comments; after
 // it they are comments. Data rows hold absolute values; an invalid signal sample is `nan` or
-// empty. The format is plain CSV with '#' comments, so numpy.genfromtxt, pandas.read_csv
-// (comment='#') and spreadsheets read it as they are.
+// empty. The last line, `# end: N rows` (N the number of data rows), tells a complete file from
+// a cut one: one whose N disagrees is rejected, nothing may follow it but its newline, and a
+// file without it (older or hand-made) is read with a warning that it may be cut. The format is
+// plain CSV with '#' comments, so numpy.genfromtxt, pandas.read_csv (comment='#') and
+// spreadsheets read it as they are.
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -37,6 +41,9 @@ struct Trace {
   Eigen::VectorXd t;  // k sample times, seconds
   Eigen::MatrixXd r;  // k x m absolute robot coordinates (always finite)
   Eigen::MatrixXd s;  // k x n absolute signal values; NaN marks an invalid sample
+  // What reading the file found questionable without rejecting it (no end line: it may be cut),
+  // each naming the file, for the caller to show. Not written back; solve() passes them on.
+  std::vector<std::string> warnings;
 
   std::size_t samples() const { return static_cast<std::size_t>(t.size()); }
 };
@@ -44,14 +51,15 @@ struct Trace {
 // True for names made of [A-Za-z0-9_.-]+, the rule for signal names.
 bool is_valid_signal_name(std::string_view name);
 
-// Parses the text of a trace. `source` names it in errors. Throws FileError with line and column
-// (also for a byte-order mark or a NUL byte).
+// Parses the text of a trace. `source` names it in errors and warnings. Throws FileError with
+// line and column (also for a byte-order mark or a NUL byte); Trace::warnings says the rest.
 Trace parse_trace(std::string_view text, const std::string& source);
 
 // Reads and parses a trace file. Throws FileError (also for a file that cannot be opened).
 Trace read_trace(const std::filesystem::path& path);
 
-// Formats a trace; numbers are written in their shortest exact form, so a re-read is lossless.
+// Formats a trace, ending with its `# end: N rows` line; numbers are written in their shortest
+// exact form, so a re-read is lossless.
 std::string format_trace(const Trace& trace);
 
 // Checks the trace for internal consistency (sizes, names), then writes it atomically.
