@@ -15,6 +15,7 @@
 #include "mpos/telemetry/records.hpp"
 #include "mpos/telemetry/subscriber.hpp"
 #include "name_lists.hpp"
+#include "same_file.hpp"
 #include "telemetry_options.hpp"
 
 namespace mpos::cli {
@@ -173,7 +174,7 @@ CLI::App* add_record_command(CLI::App& app, RecordArgs& args) {
       "--best-effort; a reliable recorder matches only a daemon publishing reliable cycles.\n"
       "The files are written to a temporary file and renamed when the recording ends.\n"
       "Exit codes: 0 written (a warning says when no cycle came); 1 DDS could not start or a "
-      "file could not be written; 2 bad option.");
+      "file could not be written; 2 bad option (also --out and --faults naming one file).");
   add_telemetry_options(cmd, args.telemetry);
   cmd->add_option("--out", args.out, "Cycles CSV to write")->required();
   cmd->add_option("--faults", args.faults, "Also write the fault events to this CSV");
@@ -195,6 +196,11 @@ int run_record(const RecordArgs& args) {
   config.reliable_cycles = !args.best_effort;
   if (!args.signals.empty() && split_list(args.signals).size() > kMaxSignals) {
     std::cerr << "mpos record: --signals: at most " << kMaxSignals << " names\n";
+    return kExitBadInput;
+  }
+  if (!args.faults.empty() && same_file(args.out, args.faults)) {
+    std::cerr << "mpos record: --out " << args.out << " and --faults " << args.faults
+              << " are the same file: one would be renamed over the other; give two files\n";
     return kExitBadInput;
   }
   // Before the temporary files exist: a Ctrl-C from now on ends the recording, not the process.

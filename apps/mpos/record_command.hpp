@@ -27,7 +27,7 @@ struct RecordArgs {
 CLI::App* add_record_command(CLI::App& app, RecordArgs& args);
 
 // 0 when the files were written (also with no cycles: a warning says so); 1 when DDS could not
-// start or a file could not be written.
+// start or a file could not be written; 2 when --out and --faults name one file.
 int run_record(const RecordArgs& args);
 
 }  // namespace mpos::cli

@@ -31,6 +31,7 @@ enum Domain : std::uint32_t {
   kDomainRecord = 81,
   kDomainMonitorOnce = 82,
   kDomainRecordSigint = 83,
+  kDomainRecordSameFile = 84,
 };
 
 const std::string kDaemon = "cli-test";
@@ -239,6 +240,25 @@ TEST(Record, SigintEndsTheRecordingAndWritesTheFile) {
   ASSERT_EQ(lines.size(), 1U);
   EXPECT_EQ(lines[0], telemetry::cycle_csv_header({"a", "b"}));
   EXPECT_TRUE(hidden_files(dir.path()).empty());
+}
+
+// --out and --faults naming one file: one recording would be renamed over the other.
+TEST(Record, OutAndFaultsNamingOneFileExits2) {
+  const TempDir dir;
+  std::vector<std::string> args{"record",
+                                "--seconds",
+                                "0.5",
+                                "--out",
+                                (dir / "run.csv").string(),
+                                "--faults",
+                                (dir / "." / "run.csv").string()};
+  for (const std::string& a : dds_args(kDomainRecordSameFile)) {
+    args.push_back(a);
+  }
+  const RunResult r = run_mpos(args, dir.path(), std::chrono::seconds(20));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("are the same file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "run.csv"));
 }
 
 }  // namespace
