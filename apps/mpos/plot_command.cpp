@@ -25,6 +25,7 @@
 #include "mpos/training/file_error.hpp"
 #include "mpos/training/trace.hpp"
 #include "name_lists.hpp"
+#include "same_file.hpp"
 
 extern char** environ;
 
@@ -201,8 +202,9 @@ void check_faults_csv(const std::string& path) {
   }
 }
 
-// Parses the trace and checks that the DOFs to plot move. Throws FileError or InputError.
-void check_trace(const PlotArgs& args) {
+// Parses the trace and checks that the DOFs to plot move; returns what reading it warned of
+// (no end line: it may be cut). Throws FileError or InputError.
+std::vector<std::string> check_trace(const PlotArgs& args) {
   const Trace trace = read_trace(args.input);
   std::vector<std::size_t> dofs;
   if (args.dof.empty()) {
@@ -228,6 +230,32 @@ void check_trace(const PlotArgs& args) {
   }
   if (!any_moves) {
     throw InputError(args.input + ": no DOF moves in the trace: nothing to plot");
+  }
+  return trace.warnings;
+}
+
+// An output that is the same file as an input or as the other output would replace it (the PNG
+// is renamed over --out; the script writes --meta). Throws InputError naming both.
+void check_outputs_apart(const PlotArgs& args, bool is_trace) {
+  std::vector<std::pair<std::string, std::string>> inputs{
+      {is_trace ? "the trace" : "the cycles CSV", args.input}};
+  if (!is_trace && !args.faults.empty()) {
+    inputs.emplace_back("--faults", args.faults);
+  }
+  std::vector<std::pair<std::string, std::string>> outputs{{"--out", args.out}};
+  if (!args.meta.empty()) {
+    outputs.emplace_back("--meta", args.meta);
+  }
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [option, path] = outputs[i];
+    std::vector<std::pair<std::string, std::string>> others = inputs;
+    others.insert(others.end(), outputs.begin(), outputs.begin() + static_cast<std::ptrdiff_t>(i));
+    for (const auto& [other, other_path] : others) {
+      if (same_file(path, other_path)) {
+        throw InputError(option + " " + path + " is the same file as " + other + " " + other_path +
+                         ": writing it would replace that; choose another file");
+      }
+    }
   }
 }
 
@@ -330,7 +358,8 @@ CLI::App* add_plot_command(CLI::App& app, PlotArgs& args) {
       "Needs python3 with matplotlib (Debian: python3-matplotlib; MPOS_PYTHON overrides the "
       "interpreter " MPOS_PYTHON3
       ", MPOS_PLOTS_DIR the directory of mpos_plot.py).\n"
-      "Exit codes: 0 written; 2 bad input (malformed file, unknown DOF, nothing to plot); "
+      "Exit codes: 0 written; 2 bad input (malformed file, unknown DOF, nothing to plot, an "
+      "output naming an input); "
       "1 the plot could not be made.");
 
   CLI::App* trace = plot->add_subcommand(
@@ -371,8 +400,11 @@ int run_plot(const PlotArgs& args) {
   const bool is_trace = args.kind == PlotArgs::Kind::kTrace;
   const std::string name = is_trace ? "mpos plot trace" : "mpos plot run";
   try {
+    check_outputs_apart(args, is_trace);
     if (is_trace) {
-      check_trace(args);
+      for (const std::string& w : check_trace(args)) {
+        std::cerr << name << ": warning: " << w << "\n";
+      }
     } else {
       check_cycles_csv(args.input);
       if (!args.faults.empty()) {

@@ -32,8 +32,9 @@ struct PlotArgs {
 // Registers `plot` with its subcommands `trace` and `run`; `run_plot` is what they run.
 CLI::App* add_plot_command(CLI::App& app, PlotArgs& args);
 
-// 0 written; 2 bad input (malformed file, unknown DOF, nothing to plot); 1 the plot could not
-// be made (no python3/matplotlib, the script failed, the PNG is missing or empty).
+// 0 written; 2 bad input (malformed file, unknown DOF, nothing to plot, an output naming an
+// input); 1 the plot could not be made (no python3/matplotlib, the script failed, the PNG is
+// missing or empty). A trace's read warnings (no end line: it may be cut) go to stderr.
 int run_plot(const PlotArgs& args);
 
 }  // namespace mpos::cli

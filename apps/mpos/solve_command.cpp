@@ -10,6 +10,7 @@
 #include "mpos/training/solver.hpp"
 #include "mpos/training/trace.hpp"
 #include "name_lists.hpp"
+#include "same_file.hpp"
 
 namespace mpos::cli {
 
@@ -19,7 +20,8 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
       "Solve a training trace (mpos-trace v1) for the Jacobian J and its quality R^2, as in "
       "section 4.2 of the paper, and optionally save the model.");
   cmd->footer(
-      "Exit codes: 0 solved; 2 bad input (malformed trace, unknown name, bad option); "
+      "Exit codes: 0 solved; 2 bad input (malformed trace, unknown name, bad option, --out "
+      "naming the trace); "
       "3 no usable solution (too few samples, a DOF that does not move, no signal that "
       "varies; with --strict also a poorly observable DOF); 1 the model could not be written.\n"
       "J has one row per signal and one column per DOF; in operation dr = J^T * ds.");
@@ -30,7 +32,8 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
                   "Solve only these DOFs of the trace, e.g. X,Y,Z (default: all of them)");
   cmd->add_option("--drop", args.drop,
                   "Solve without these signals, e.g. s1,s4 (the recovery from a failed sensor)");
-  cmd->add_option("--out", args.out, "Write the model here (JSON, written atomically)");
+  cmd->add_option("--out", args.out,
+                  "Write the model here (JSON, written atomically; not over the trace)");
   cmd->add_flag("--json", args.json, "Print the model as JSON instead of the table");
   cmd->add_flag("--strict", args.strict, "Exit 3 when any DOF is poorly observable");
   cmd->add_option("--min-r2", args.min_r2,
@@ -50,8 +53,17 @@ int run_solve(const SolveArgs& args) {
   SolveOptions options;
   options.min_r2 = args.min_r2;
   options.rank_tolerance = args.rank_tolerance;
+  if (!args.out.empty() && same_file(args.out, args.trace)) {
+    std::cerr << "mpos solve: --out " << args.out << " is the trace being read (--trace "
+              << args.trace << "): the model would replace it; write the model to another file\n";
+    return kExitBadInput;
+  }
   try {
     trace = read_trace(args.trace);
+    // Shown before solving: a trace that may be cut explains a poor solve or none.
+    for (const std::string& w : trace.warnings) {
+      std::cerr << "mpos solve: warning: " << w << "\n";
+    }
     if (!args.dof.empty()) {
       options.dof_columns = select_dofs(trace, args.dof);
     }
@@ -82,8 +94,9 @@ int run_solve(const SolveArgs& args) {
 
   if (args.json) {
     std::cout << format_model(solution, provenance);
-    for (const std::string& w : solution.warnings) {
-      std::cerr << "mpos solve: warning: " << w << "\n";
+    // The trace's own warnings come first and were printed when it was read.
+    for (std::size_t i = trace.warnings.size(); i < solution.warnings.size(); ++i) {
+      std::cerr << "mpos solve: warning: " << solution.warnings[i] << "\n";
     }
   } else {
     std::cout << format_report(solution, args.trace);

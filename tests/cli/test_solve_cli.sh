@@ -2,7 +2,7 @@
 # `mpos solve` as an integrator runs it: exit codes, the paper-like table, the model file.
 # Usage: test_solve_cli.sh <mpos binary> <source dir>
 set -u
-mpos=$1
+mpos=$(realpath "$1")
 src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -72,6 +72,59 @@ t_truncated() {
   printf '0.5,1000,0\n' >>"$tmp/cut.csv"
   run 2 "$mpos" solve --trace "$tmp/cut.csv" && err_has "columns, expected 8"
 }
+# The first N data rows of xyz.trace.csv, as a copy cut at a row boundary leaves them.
+first_rows() { awk -v n="$1" 'h && !/^#/ {if (++k > n) exit} {print} /^t,/ {h=1}' "$xyz"; }
+t_cut_warns() {
+  # The issue's reproduction: 1856 of 2750 rows solved without a word.
+  first_rows 1856 >"$tmp/cut.csv"
+  run 0 "$mpos" solve --trace "$tmp/cut.csv" && out_has "samples: 1856 used" &&
+    err_has "mpos solve: warning: $tmp/cut.csv: no end line ('# end: N rows'): the file may be cut short (1856 data rows read" &&
+    out_has "may be cut short"
+}
+t_cut_in_field_warns() {
+  # Cut inside the last field of a row: still a number, so still a row.
+  first_rows 1857 | head -c -3 >"$tmp/cut2.csv"
+  run 0 "$mpos" solve --trace "$tmp/cut2.csv" && err_has "cut2.csv: no end line"
+}
+t_cut_json_warns_once() {
+  first_rows 1856 >"$tmp/cut.csv"
+  run 0 "$mpos" solve --trace "$tmp/cut.csv" --json --out "$tmp/cut.model.json" &&
+    [ "$(grep -c 'may be cut' "$tmp/err")" -eq 1 ] &&
+    grep -q 'may be cut short' "$tmp/cut.model.json"
+}
+t_end_line_disagrees() {
+  { first_rows 1856; echo "# end: 2750 rows"; } >"$tmp/short.csv"
+  local line=$(($(grep -n '^t,' "$xyz" | cut -d: -f1) + 1857))
+  run 2 "$mpos" solve --trace "$tmp/short.csv" &&
+    err_has "short.csv:$line:8: the end line says 2750 rows, but the trace has 1856 data rows"
+}
+t_bom() {
+  { printf '\xef\xbb\xbf'; cat "$xyz"; } >"$tmp/bom.csv"
+  run 2 "$mpos" solve --trace "$tmp/bom.csv" &&
+    err_has "bom.csv:1:1: UTF-8 byte-order mark: save the file without BOM"
+}
+t_nul() {
+  # A NUL in place of the '.' of the first data row's time (0.012 -> 0<NUL>012 on line hdr+2).
+  local row=$(($(grep -n '^t,' "$xyz" | cut -d: -f1) + 2))
+  sed "${row}s/^0\./0\x00/" "$xyz" >"$tmp/nul.csv"
+  run 2 "$mpos" solve --trace "$tmp/nul.csv" && err_has "nul.csv:$row:2: NUL byte"
+}
+# --out naming the trace itself (by its name, another spelling, a hard link, a symlink) is
+# refused before anything is written; the trace stays as it was.
+t_out_is_trace() {
+  cp "$xyz" "$tmp/own.csv"
+  ln -f "$tmp/own.csv" "$tmp/hard.csv"
+  ln -sf "$tmp/own.csv" "$tmp/soft.csv"
+  local out
+  for out in "$tmp/own.csv" "$tmp/./own.csv" "$tmp/../$(basename "$tmp")/own.csv" "$tmp/hard.csv" \
+    "$tmp/soft.csv"; do
+    run 2 "$mpos" solve --trace "$tmp/own.csv" --out "$out" &&
+      err_has "mpos solve: --out $out is the trace being read (--trace $tmp/own.csv)" &&
+      cmp -s "$xyz" "$tmp/own.csv" || return 1
+  done
+  (cd "$tmp" && run 2 "$mpos" solve --trace own.csv --out "$tmp/own.csv") && cmp -s "$xyz" "$tmp/own.csv"
+}
+
 t_unknown_dof() { run 2 "$mpos" solve --trace "$xyz" --dof X,Q && err_has "no DOF 'Q'"; }
 t_unknown_signal() { run 2 "$mpos" solve --trace "$xyz" --drop s9 && err_has "no signal 's9'"; }
 t_drop_all() { run 2 "$mpos" solve --trace "$xyz" --drop s1,s2,s3,s4 && err_has "leaves no signal"; }
@@ -88,8 +141,10 @@ t_unwritable() {
 t_bad_option() { run 2 "$mpos" solve --trace "$xyz" --min-r2 1.5; }
 t_help() { run 0 "$mpos" solve --help && out_has "Exit codes" && out_has "--drop"; }
 
-for t in t_xyz t_xyzb t_strict t_drop t_dof t_out t_json t_malformed t_truncated t_unknown_dof \
-  t_unknown_signal t_drop_all t_missing_file t_no_solution t_unwritable t_bad_option t_help; do
+for t in t_xyz t_xyzb t_strict t_drop t_dof t_out t_json t_malformed t_truncated t_cut_warns \
+  t_cut_in_field_warns t_cut_json_warns_once t_end_line_disagrees t_bom t_nul t_out_is_trace \
+  t_unknown_dof t_unknown_signal t_drop_all t_missing_file t_no_solution t_unwritable \
+  t_bad_option t_help; do
   check "$t" "$t"
 done
 echo "$passed passed, $failed failed"

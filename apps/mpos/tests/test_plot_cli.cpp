@@ -152,6 +152,48 @@ TEST(PlotTrace, UnknownDofExits2) {
   EXPECT_FALSE(fs::exists(dir / "x.png"));
 }
 
+// An output that names the input (or another output) would be renamed or written over it.
+TEST(PlotTrace, AnOutputNamingTheInputExits2AndLeavesItAlone) {
+  const TempDir dir;
+  const fs::path trace = dir / "own.trace.csv";
+  fs::copy_file(kExamples / "xyz.trace.csv", trace);
+  const std::string before = read_text(trace);
+  for (const std::vector<std::string>& outputs :
+       {std::vector<std::string>{"--out", trace.string()},
+        std::vector<std::string>{"--out", (dir / "." / "own.trace.csv").string()},
+        std::vector<std::string>{"--out", (dir / "x.png").string(), "--meta", trace.string()},
+        std::vector<std::string>{"--out", (dir / "x.png").string(), "--meta",
+                                 (dir / "x.png").string()}}) {
+    std::vector<std::string> args{"plot", "trace", trace.string()};
+    args.insert(args.end(), outputs.begin(), outputs.end());
+    const RunResult r = run_mpos(args, dir.path());
+    EXPECT_EQ(r.code, 2) << outputs[1] << " " << outputs.back() << ": " << r.err;
+    EXPECT_NE(r.err.find("is the same file as"), std::string::npos) << r.err;
+    EXPECT_EQ(read_text(trace), before);
+    EXPECT_FALSE(fs::exists(dir / "x.png"));
+  }
+}
+
+// A copy cut at a row boundary plots, but says it may be cut.
+TEST(PlotTrace, ACutTraceIsPlottedWithAWarning) {
+  const TempDir dir;
+  const std::string text = read_text(kExamples / "xyz.trace.csv");
+  std::size_t pos = text.find("\nt,") + 1;
+  for (int i = 0; i < 1857; ++i) {  // the header row and 1856 data rows
+    pos = text.find('\n', pos) + 1;
+  }
+  write_text(dir / "cut.csv", text.substr(0, pos));
+  const RunResult r =
+      run_mpos({"plot", "trace", (dir / "cut.csv").string(), "--out", (dir / "cut.png").string()},
+               dir.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(
+      r.err.find("mpos plot trace: warning: " + (dir / "cut.csv").string() +
+                 ": no end line ('# end: N rows'): the file may be cut short (1856 data rows"),
+      std::string::npos)
+      << r.err;
+}
+
 // A positioning run as mposd would record it: idle, positioning with Δr decaying to within
 // tolerance, done, then a signal fault with s3 invalid.
 struct RunFixture {
@@ -263,6 +305,28 @@ TEST(PlotRun, ShortRowExits2NamingTheLine) {
       {"plot", "run", (dir / "short.csv").string(), "--out", (dir / "x.png").string()}, dir.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find((dir / "short.csv").string() + ":4: "), std::string::npos) << r.err;
+}
+
+TEST(PlotRun, AnOutputNamingAnInputExits2AndLeavesItAlone) {
+  const TempDir dir;
+  const RunFixture run;
+  run.write(dir / "cycles.csv", dir / "faults.csv");
+  const std::string cycles = read_text(dir / "cycles.csv");
+  const std::string faults = read_text(dir / "faults.csv");
+  for (const std::vector<std::string>& outputs :
+       {std::vector<std::string>{"--out", (dir / "cycles.csv").string()},
+        std::vector<std::string>{"--out", (dir / "faults.csv").string()},
+        std::vector<std::string>{"--out", (dir / "x.png").string(), "--meta",
+                                 (dir / "faults.csv").string()}}) {
+    std::vector<std::string> args{"plot", "run", (dir / "cycles.csv").string(), "--faults",
+                                  (dir / "faults.csv").string()};
+    args.insert(args.end(), outputs.begin(), outputs.end());
+    const RunResult r = run_mpos(args, dir.path());
+    EXPECT_EQ(r.code, 2) << outputs.back() << ": " << r.err;
+    EXPECT_NE(r.err.find("is the same file as"), std::string::npos) << r.err;
+    EXPECT_EQ(read_text(dir / "cycles.csv"), cycles);
+    EXPECT_EQ(read_text(dir / "faults.csv"), faults);
+  }
 }
 
 TEST(PlotRun, HeaderOnlyExits2) {
