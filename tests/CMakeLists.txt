@@ -32,6 +32,11 @@ add_test(NAME e2e_sigterm
           ${PROJECT_SOURCE_DIR} 49330)
 set_tests_properties(e2e_sigterm PROPERTIES RUN_SERIAL TRUE TIMEOUT 60)
 
+add_test(NAME e2e_trace_warnings
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_trace_warnings.sh ${CMAKE_BINARY_DIR}/bin
+          ${PROJECT_SOURCE_DIR} 49331)
+set_tests_properties(e2e_trace_warnings PROPERTIES RUN_SERIAL TRUE TIMEOUT 60)
+
 # The simulated cell end to end (issue 4's acceptance): training, positioning through the robot
 # program's RSI tags, sensor failure. One at a time: they run the robot in real time.
 set(port 49500)

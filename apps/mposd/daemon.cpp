@@ -147,8 +147,12 @@ Daemon::Daemon(config::DaemonConfig cfg) : cfg_(std::move(cfg)) {
     acquisition_.add_source(udp_.get());
   }
   if (!replay_channels.empty()) {
-    replay_ = std::make_unique<replay::TraceReplaySource>(read_trace(cfg_.replay.trace),
-                                                          replay_channels, cfg_.replay.loop);
+    Trace replayed = read_trace(cfg_.replay.trace);
+    for (const std::string& w : replayed.warnings) {
+      std::cerr << "mposd: warning: replay trace: " << w << "\n";
+    }
+    replay_ = std::make_unique<replay::TraceReplaySource>(std::move(replayed), replay_channels,
+                                                          cfg_.replay.loop);
     acquisition_.add_source(replay_.get());
   }
   if (!cfg_.model.empty()) {

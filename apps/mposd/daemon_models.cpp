@@ -85,6 +85,9 @@ void Daemon::load_model(const std::string& path) {
                 << " changed since the model was solved; no drop models\n";
     } else {
       trace = read_trace(model.source_trace);
+      for (const std::string& w : trace->warnings) {
+        std::cerr << "mposd: warning: the model's trace: " << w << "\n";
+      }
       without = solve_single_drops(*trace, model);
     }
   } else {

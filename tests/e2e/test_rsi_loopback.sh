@@ -37,6 +37,7 @@ with open(f"{tmp}/still.trace.csv", "w") as f:
     f.write("t,X,Y,Z,s1,s2,s3,s4\n")
     for t in (0.0, 1000.0):
         f.write(f"{t},1000,0,800," + ",".join(map(repr, s)) + "\n")
+    f.write("# end: 2 rows\n")
 kp = 0.2
 inc = [-kp * sum(m["jacobian"][i][j] * ds[i] for i in range(4)) for j in range(3)]
 json.dump(inc, open(f"{tmp}/expected.json", "w"))
