@@ -20,6 +20,7 @@ target_link_libraries(mpos_training
 
 if(MPOS_BUILD_TESTS)
   mpos_add_gtest(training_tests
+    tests/test_atomic_file.cpp
     tests/test_trace_file.cpp
     tests/test_solver.cpp
     tests/test_model_file.cpp

@@ -54,7 +54,7 @@ t_dof() { run 0 "$mpos" solve --trace "$xyzb" --dof X,Z && out_has "DOFs: X, Z" 
 t_out() {
   run 0 "$mpos" solve --trace "$xyz" --out "$tmp/model.json" && out_has "Model written to" &&
     grep -q '"format": "mpos-model v1"' "$tmp/model.json" &&
-    ! ls -a "$tmp" | grep -q '\.tmp-'
+    ! ls -a "$tmp" | grep -q '\.tmp[.-]'
 }
 t_json() {
   run 0 "$mpos" solve --trace "$xyzb" --json && python3 -m json.tool "$tmp/out" >/dev/null &&
