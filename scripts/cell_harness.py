@@ -16,10 +16,14 @@ class CellError(RuntimeError):
 class Cell:
     def __init__(self, bin_dir, tmp, cycle_ms=12, mode="relative", port=49500, seed=1,
                  training_dofs=("X", "Y", "Z", "A"), controller="predictive", extra_yaml="",
-                 cellsim_args=(), telemetry=None, sensors="rsi"):
+                 cellsim_args=(), telemetry=None, sensors="rsi", training_range_mm=5,
+                 robot_cycle_ms=None):
         self.bin = bin_dir
         self.tmp = tmp
         self.cycle_ms = cycle_ms
+        # The simulated controller's own cycle; another than mposd's is a misconfigured cell.
+        self.robot_cycle_ms = robot_cycle_ms or cycle_ms
+        self.training_range_mm = training_range_mm
         self.mode = mode
         self.port = port
         self.seed = seed
@@ -62,7 +66,7 @@ signals:
 positioning: {{tolerance_mm: 0.01, tolerance_deg: 0.01, hold_ms: 120, timeout_s: 20}}
 training:
   dofs: [{dofs}]
-  range_mm: 5
+  range_mm: {self.training_range_mm}
   range_deg: 0.5
   speed_mm_s: 10
   speed_deg_s: 1
@@ -94,7 +98,8 @@ control: {{socket: {self.mposd_sock}}}
         cell_log = open(os.path.join(self.tmp, "cellsim.log"), "w")
         self.procs.append(subprocess.Popen(
             [f"{self.bin}/mpos-cellsim", "--address", "127.0.0.1", "--port", str(self.port),
-             "--cycle-ms", str(self.cycle_ms), "--mode", self.mode, "--control", self.cell_sock,
+             "--cycle-ms", str(self.robot_cycle_ms), "--mode", self.mode,
+             "--control", self.cell_sock,
              "--seed", str(self.seed), "--csv", os.path.join(self.tmp, "cell.csv"),
              # A controller keeps its cycle; where SCHED_FIFO is not allowed it says so and
              # runs normally. Below mposd's RT threads (90, 85, 80).

@@ -65,3 +65,41 @@ add_test(NAME e2e_cell_udp_stream
 set_tests_properties(e2e_cell_sensor_failure e2e_cell_observability e2e_cell_telemetry
                      e2e_cell_udp_stream
                      PROPERTIES RUN_SERIAL TRUE TIMEOUT 180)
+
+# Issue 9's hostile network: mposd against mpos-cellsim with lost, late, duplicated and
+# reordered packets, strays and floods, the robot holding mposd's limits as its own and counting
+# every violation, the books compared with the robot's sum. One seed per cycle and mode here
+# (MPOS_HOSTILE_SEEDS=N runs N); about 15 s each.
+set(port 49600)
+set(seed 1)
+foreach(cycle 4 12)
+  foreach(mode relative absolute)
+    add_test(NAME e2e_hostile_random_${cycle}ms_${mode}
+      COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_hostile_network.py
+              ${CMAKE_BINARY_DIR}/bin random ${cycle} ${mode} ${seed} ${port})
+    math(EXPR port "${port} + 1")
+    math(EXPR seed "${seed} + 1")
+  endforeach()
+endforeach()
+add_test(NAME e2e_hostile_liveness_4ms_relative
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_hostile_network.py
+          ${CMAKE_BINARY_DIR}/bin liveness 4 relative 49610)
+add_test(NAME e2e_hostile_liveness_12ms_absolute
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_hostile_network.py
+          ${CMAKE_BINARY_DIR}/bin liveness 12 absolute 49611)
+add_test(NAME e2e_hostile_reproductions_relative
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_hostile_network.py
+          ${CMAKE_BINARY_DIR}/bin reproductions relative 49612)
+add_test(NAME e2e_hostile_reproductions_absolute
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_hostile_network.py
+          ${CMAKE_BINARY_DIR}/bin reproductions absolute 49613)
+add_test(NAME e2e_hostile_cycle_mismatch
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_hostile_network.py
+          ${CMAKE_BINARY_DIR}/bin mismatch 49614)
+set_tests_properties(
+  e2e_hostile_random_4ms_relative e2e_hostile_random_4ms_absolute
+  e2e_hostile_random_12ms_relative e2e_hostile_random_12ms_absolute
+  e2e_hostile_liveness_4ms_relative e2e_hostile_liveness_12ms_absolute
+  e2e_hostile_reproductions_relative e2e_hostile_reproductions_absolute
+  e2e_hostile_cycle_mismatch
+  PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)

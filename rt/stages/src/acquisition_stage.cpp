@@ -31,7 +31,8 @@ void AcquisitionStage::add_source(SignalSource* source) {
 // replaces kValid with what the value deserves, and is made again every cycle.
 SignalState AcquisitionStage::judge(std::uint32_t i, std::int64_t now_ns, bool fresh) noexcept {
   const SignalState from_source = frame_.state[i];
-  if (from_source == SignalState::kNoData || from_source == SignalState::kSourceError) {
+  if (from_source == SignalState::kNoData || from_source == SignalState::kSourceError ||
+      from_source == SignalState::kNotFinite) {
     return from_source;
   }
   const SignalLimits& lim = limits_[i];

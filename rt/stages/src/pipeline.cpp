@@ -1,5 +1,6 @@
 #include "mpos/rt/pipeline.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 #include "mpos/hal/clock.hpp"
@@ -38,7 +39,8 @@ void RsiTagSource::poll(std::int64_t /*now_ns*/, SignalFrame& frame) noexcept {
   for (std::size_t i = 0; i < count_; ++i) {
     const Channel& c = channels_[i];
     const bool present = (in.tag_mask >> c.tag) & 1U;
-    frame.values[static_cast<Eigen::Index>(c.frame_index)] = in.tags[c.tag];
+    frame.values[static_cast<Eigen::Index>(c.frame_index)] =
+        present ? in.tags[c.tag] : std::numeric_limits<double>::quiet_NaN();
     frame.sample_ns[c.frame_index] = in.received_ns;
     // A tag sent but not a finite number invalidates that signal only. One missing from the
     // packet: the robot's RSI config does not send it.

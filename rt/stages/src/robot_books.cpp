@@ -1,5 +1,7 @@
 #include "mpos/rt/robot_books.hpp"
 
+#include "mpos/rt/rsi_session.hpp"
+
 namespace mpos::rt {
 
 const char* to_string(BooksProblem p) noexcept {
@@ -49,6 +51,14 @@ void RobotBooks::not_taken(std::uint64_t count) noexcept {
   } else if (!holdon_) {
     applied_.setZero();
   }
+}
+
+std::int64_t RobotBooks::max_missing(const RobotInput& in) const noexcept {
+  if (!in.has_delay || !has_delay_) {
+    return RsiSession::kAnyMissing;
+  }
+  const std::int64_t rise = in.delay - last_delay_;
+  return rise < 0 ? -1 : rise;
 }
 
 bool RobotBooks::continues(std::uint64_t missing, const RobotInput& in) const noexcept {

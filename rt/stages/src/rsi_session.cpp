@@ -74,8 +74,8 @@ void RsiSession::open_from_run() noexcept {
   run_ = Run{};
 }
 
-PacketVerdict RsiSession::judge(std::uint64_t ipoc, std::uint16_t port,
-                                std::int64_t received_ns) noexcept {
+PacketVerdict RsiSession::judge(std::uint64_t ipoc, std::uint16_t port, std::int64_t received_ns,
+                                std::int64_t max_missing) noexcept {
   if (robot_port_ != 0 && port != robot_port_) {
     return {PacketOrder::kForeign, 0};
   }
@@ -96,17 +96,19 @@ PacketVerdict RsiSession::judge(std::uint64_t ipoc, std::uint16_t port,
     }
     return {PacketOrder::kOpening, 0};
   }
-  return judge_in_session(ipoc, port, received_ns);
+  return judge_in_session(ipoc, port, received_ns, max_missing);
 }
 
 PacketVerdict RsiSession::judge_in_session(std::uint64_t ipoc, std::uint16_t port,
-                                           std::int64_t received_ns) noexcept {
+                                           std::int64_t received_ns,
+                                           std::int64_t max_missing) noexcept {
   if (ipoc == newest_) {
     return {PacketOrder::kDuplicate, 0};
   }
   if (ipoc > newest_ && (ipoc - newest_) % step_ == 0) {
     const std::uint64_t k = (ipoc - newest_) / step_;
-    if (k <= max_forward_ || silent_) {
+    const bool explained = max_missing >= 0 && k - 1 <= static_cast<std::uint64_t>(max_missing);
+    if ((k <= max_forward_ || silent_) && explained) {
       seen_ = (k >= kWindow ? 0 : seen_ << k) | 1U;
       span_ = k >= kWindow || span_ + k >= kWindow ? kWindow : span_ + k;
       newest_ = ipoc;

@@ -255,6 +255,23 @@ TEST(RsiAnswer, ALoneStrayWithAnOldIpocFromTheRobotsPortIsNoRestart) {
   }
 }
 
+TEST(RsiAnswer, AStrayWithAFutureIpocFromTheRobotsPortIsOutOfSequence) {
+  Link l(params(true));
+  l.open();
+  l.exchange(command(1, 0.2));
+  RobotInput stray = l.last_in;  // a copy with the robot's own Delay.D, three steps ahead
+  stray.ipoc += 3 * 4;
+  const PacketOutcome o = l.answerer.on_packet(stray, l.counters);
+  EXPECT_EQ(o.order, PacketOrder::kOutOfSequence);  // Delay.D counted no packet it skips
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_EQ(l.exchange(command(1, 0.4)).order, PacketOrder::kNext);
+  }
+  EXPECT_EQ(l.answerer.fault(), LinkFault::kNone);
+  EXPECT_EQ(l.counters.lost.load(), 0U);
+  EXPECT_NEAR(l.held_mm(), 0.4, 1e-12);
+  EXPECT_TRUE(l.books_match());
+}
+
 TEST(RsiAnswer, ARestartIsBelievedOnlyWhenTheNewSequenceHoldsForFourPackets) {
   Link l(params(false));
   l.open();

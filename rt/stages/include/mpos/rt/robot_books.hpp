@@ -46,6 +46,9 @@ class RobotBooks {
   // controller count every one of them as an answer not taken? (A controller that stopped RSI
   // and started it again sent nothing in between.)
   bool continues(std::uint64_t missing, const RobotInput& in) const noexcept;
+  // How many packets can have been lost before `in`: by how much its Delay.D rose since the
+  // last packet settled (−1 when it fell; RsiSession::kAnyMissing when either carried none).
+  std::int64_t max_missing(const RobotInput& in) const noexcept;
   // The answer just sent: its RKorr, in digits (relative: the increment; absolute: the value).
   void sent(const Digits& rkorr) noexcept;
 

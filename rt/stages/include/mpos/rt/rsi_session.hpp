@@ -63,7 +63,13 @@ class RsiSession {
         max_forward_(max_forward),
         min_run_ns_((kRunPackets - 1) * cycle_ns / 2) {}
 
-  PacketVerdict judge(std::uint64_t ipoc, std::uint16_t port, std::int64_t received_ns) noexcept;
+  // max_missing: how many packets can have been lost before this one, as far as the caller
+  // knows (robot_books.hpp: by how much Delay.D rose; −1 when it fell). A jump forward past it
+  // is out of sequence: a copy of the robot's packet with a future IPOC carries the robot's
+  // own Delay.D, which cannot have counted the packets it skips.
+  PacketVerdict judge(std::uint64_t ipoc, std::uint16_t port, std::int64_t received_ns,
+                      std::int64_t max_missing = kAnyMissing) noexcept;
+  static constexpr std::int64_t kAnyMissing = INT64_MAX;
 
   // The session ended (silence, or the robot came back with a new one): the next packets must
   // open a new session.
@@ -91,8 +97,8 @@ class RsiSession {
   // Adds the packet to the run; true when the run is long enough to be believed.
   bool extend_run(std::uint64_t ipoc, std::uint16_t port, std::int64_t received_ns) noexcept;
   void open_from_run() noexcept;
-  PacketVerdict judge_in_session(std::uint64_t ipoc, std::uint16_t port,
-                                 std::int64_t received_ns) noexcept;
+  PacketVerdict judge_in_session(std::uint64_t ipoc, std::uint16_t port, std::int64_t received_ns,
+                                 std::int64_t max_missing) noexcept;
 
   std::uint16_t robot_port_;
   std::uint64_t max_forward_;
