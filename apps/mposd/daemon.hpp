@@ -80,6 +80,7 @@ class Daemon {
   std::optional<ModelVariantSolution> mask_solution_;
   std::unique_ptr<TrainingSession> training_;
   std::uint64_t trainings_done_ = 0;
+  std::uint64_t training_requested_at_ = 0;  // the newest command's sequence when it was asked
   nlohmann::json training_status_ = {{"state", "none"}};
   std::unique_ptr<TelemetryBridge> telemetry_;
   std::array<rt::LatencySnapshot, 3> latency_before_{};  // for statistics per period

@@ -113,6 +113,7 @@ std::string Daemon::start_training(bool force) {
   r.kind = rt::LoopRequest::kTrain;
   r.plan = session->plan();
   trainings_done_ = cmd.trainings_done;
+  training_requested_at_ = cmd.sequence;
   if (!pipeline_->request(r)) {
     return "error: request queue full, try again";
   }
@@ -142,8 +143,12 @@ void Daemon::poll_training() {
     }
     finish_training();
   } else if (cmd.state == rt::LoopState::kFault || cmd.state == rt::LoopState::kIdle) {
-    if (cmd.state == rt::LoopState::kIdle && cmd.training_cycles == 0) {
-      return;  // the request has not reached the compute thread yet
+    // A command made before the request reached the compute thread says nothing about this
+    // training (an old fault, say): the request is taken at the step after the next one made
+    // since it was sent.
+    if (cmd.sequence < training_requested_at_ + 2 ||
+        (cmd.state == rt::LoopState::kIdle && cmd.training_cycles == 0)) {
+      return;
     }
     if (cmd.state == rt::LoopState::kFault) {
       training_status_ = {
