@@ -31,6 +31,10 @@ int run(int argc, char** argv) {
   } catch (const mpos::FileError& e) {
     std::cerr << "mposd: " << e.what() << "\n";
     return 2;
+  } catch (const std::exception& e) {
+    // load_daemon_config reports everything as FileError; anything else is still bad input.
+    std::cerr << "mposd: " << config_file << ": " << e.what() << "\n";
+    return 2;
   }
   if (check_only) {
     std::cout << "mposd: " << config_file << " is valid\n";

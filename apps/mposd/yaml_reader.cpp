@@ -1,7 +1,14 @@
 #include "yaml_reader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <unordered_map>
 
 #include "mpos/training/number_text.hpp"
 
@@ -9,10 +16,17 @@ namespace mpos::config {
 
 namespace {
 
+std::size_t one_based(int position) {
+  return position >= 0 ? static_cast<std::size_t>(position) + 1 : 0;
+}
+
 FileError error_at(const std::string& file, const YAML::Mark& mark, const std::string& what) {
-  const auto line = mark.line >= 0 ? static_cast<std::size_t>(mark.line) + 1 : 0;
-  const auto column = mark.column >= 0 ? static_cast<std::size_t>(mark.column) + 1 : 0;
-  return FileError(file, line, column, what);
+  return FileError(file, one_based(mark.line), one_based(mark.column), what);
+}
+
+std::string where(const std::string& file, const YAML::Mark& mark) {
+  return file + ":" + std::to_string(one_based(mark.line)) + ":" +
+         std::to_string(one_based(mark.column));
 }
 
 std::string list(std::initializer_list<const char*> items) {
@@ -23,15 +37,158 @@ std::string list(std::initializer_list<const char*> items) {
   return out;
 }
 
+// The whole file as text: a directory, an unreadable file or one too large to be a
+// configuration is an error for the file as a whole.
+std::string read_text(const std::string& file) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (ec) {
+    throw FileError(file, 0, 0, "cannot open the configuration file: " + ec.message());
+  }
+  if (std::filesystem::is_directory(status)) {
+    throw FileError(file, 0, 0, "is a directory, not a configuration file");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    throw FileError(file, 0, 0,
+                    std::string("cannot open the configuration file: ") + std::strerror(errno));
+  }
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxConfigBytes) {
+      throw FileError(file, 0, 0,
+                      "larger than " + std::to_string(kMaxConfigBytes >> 20) +
+                          " MiB: not a configuration file");
+    }
+  }
+  if (in.bad()) {
+    throw FileError(file, 0, 0, "cannot read the configuration file");
+  }
+  return text;
+}
+
+// Walks the parser's events (aliases are not expanded, so this is linear in the file) and
+// rejects what YAML accepts but a configuration must not hold: a key given twice in one map
+// (yaml-cpp keeps the first and nobody ever sees the second), a key that is not a plain
+// scalar, and more than one document. Keys are compared as text, as MapReader looks them up.
+class StructureCheck final : public YAML::EventHandler {
+ public:
+  explicit StructureCheck(const std::string& file) : file_(file) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1) {
+      throw error_at(file_, mark, "a second YAML document: the configuration is a single document");
+    }
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override {
+    node(mark, Kind::kNull, nullptr);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override {
+    node(mark, Kind::kAlias, nullptr);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                const std::string& value) override {
+    node(mark, Kind::kScalar, &value);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& /*tag*/,
+                       YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {
+    std::string path = node(mark, Kind::kSequence, nullptr);
+    frames_.push_back(Frame{false, std::move(path), true, 0, {}, {}});
+  }
+  void OnSequenceEnd() override { frames_.pop_back(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                  YAML::EmitterStyle::value /*style*/) override {
+    std::string path = node(mark, Kind::kMap, nullptr);
+    frames_.push_back(Frame{true, std::move(path), true, 0, {}, {}});
+  }
+  void OnMapEnd() override { frames_.pop_back(); }
+
+ private:
+  enum class Kind { kNull, kAlias, kScalar, kSequence, kMap };
+
+  struct Frame {
+    bool map;
+    std::string path;   // of this map or sequence, as MapReader names it ("" for the root)
+    bool want_key;      // map: the next node is a key (else the value of `key`)
+    std::size_t index;  // sequence: the index of the next item
+    std::string key;    // map: the key whose value comes next
+    std::unordered_map<std::string, YAML::Mark> keys;  // map: the keys seen, where
+  };
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  // Every node passes here when it starts; returns its path.
+  std::string node(const YAML::Mark& mark, Kind kind, const std::string* scalar) {
+    if (frames_.empty()) {
+      return "";
+    }
+    Frame& f = frames_.back();
+    if (!f.map) {
+      return f.path + "[" + std::to_string(f.index++) + "]";
+    }
+    if (!f.want_key) {
+      f.want_key = true;
+      return join(f.path, f.key);
+    }
+    const std::string in = f.path.empty() ? std::string("the file") : "'" + f.path + "'";
+    switch (kind) {
+      case Kind::kScalar:
+        break;
+      case Kind::kNull:
+        throw error_at(file_, mark, "an empty key in " + in + " (keys are plain names)");
+      case Kind::kAlias:
+        throw error_at(file_, mark, "an alias as a key in " + in + " (keys are plain names)");
+      case Kind::kSequence:
+      case Kind::kMap:
+        throw error_at(file_, mark,
+                       "a complex key (a " + std::string(kind == Kind::kMap ? "map" : "list") +
+                           " used as a key) in " + in + " (keys are plain names)");
+    }
+    const auto [it, inserted] = f.keys.emplace(*scalar, mark);
+    if (!inserted) {
+      throw error_at(file_, mark,
+                     "duplicate key '" + join(f.path, *scalar) + "' (first at " +
+                         where(file_, it->second) + "): each key may appear once");
+    }
+    f.key = *scalar;
+    f.want_key = false;
+    return "";
+  }
+
+  const std::string& file_;
+  std::vector<Frame> frames_;
+  int documents_ = 0;
+};
+
 }  // namespace
 
-YAML::Node load_yaml(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) {
-    throw FileError(file, 0, 0, "cannot open the configuration file");
+std::string shown(std::string_view value) {
+  constexpr std::size_t kShown = 60;
+  if (value.size() <= kShown) {
+    return "'" + std::string(value) + "'";
   }
+  std::size_t cut = kShown;
+  while (cut > 0 && (static_cast<unsigned char>(value[cut]) & 0xC0U) == 0x80U) {
+    --cut;  // not inside a UTF-8 sequence
+  }
+  return "'" + std::string(value.substr(0, cut)) + "…' (" + std::to_string(value.size()) +
+         " bytes)";
+}
+
+YAML::Node load_yaml(const std::string& file) {
+  const std::string text = read_text(file);
   try {
-    return YAML::Load(in);
+    std::istringstream events(text);
+    YAML::Parser parser(events);
+    StructureCheck check(file);
+    while (parser.HandleNextDocument(check)) {
+    }
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw error_at(file, e.mark, "not valid YAML: " + e.msg);
   }
@@ -46,15 +203,18 @@ MapReader::MapReader(const YAML::Node& node, const std::string& file, std::strin
                        " must be a map of keys (allowed: " + list(allowed) + ")");
   }
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) {  // load_yaml rejects these; a node built otherwise may not
+      throw error_at(file_, entry.first.Mark(), "a key that is not a plain name");
+    }
+    const std::string& key = entry.first.Scalar();
     bool known = false;
     for (const char* a : allowed) {
       known = known || key == a;
     }
     if (!known) {
       throw error_at(file_, entry.first.Mark(),
-                     "unknown key '" + (path_.empty() ? key : path_ + "." + key) +
-                         "' (allowed here: " + list(allowed) + ")");
+                     "unknown key " + shown(path_.empty() ? key : path_ + "." + key) +
+                         " (allowed here: " + list(allowed) + ")");
     }
   }
 }
@@ -66,6 +226,8 @@ YAML::Node MapReader::child(const char* key) const { return node_[key]; }
 std::string MapReader::path_of(const char* key) const {
   return path_.empty() ? std::string(key) : path_ + "." + key;
 }
+
+std::string MapReader::where(const YAML::Node& at) const { return config::where(file_, at.Mark()); }
 
 void MapReader::fail(const YAML::Node& at, const std::string& what) const {
   throw error_at(file_, at.Mark(), what);
@@ -93,7 +255,7 @@ void MapReader::optional(const char* key, int& out, int min, int max) const {
   }
   int v = 0;
   if (!n.IsScalar() || !YAML::convert<int>::decode(n, v)) {
-    fail_key(key, "expected a whole number, found '" + (n.IsScalar() ? n.Scalar() : "?") + "'");
+    fail_key(key, "expected a whole number, found " + (n.IsScalar() ? shown(n.Scalar()) : "'?'"));
   }
   if (v < min || v > max) {
     fail_key(key, std::to_string(v) + " is outside [" + std::to_string(min) + ", " +
@@ -109,7 +271,7 @@ void MapReader::optional(const char* key, double& out, double min, double max) c
   }
   const auto v = n.IsScalar() ? parse_number(n.Scalar()) : std::nullopt;
   if (!v || !std::isfinite(*v)) {
-    fail_key(key, "expected a finite number, found '" + (n.IsScalar() ? n.Scalar() : "?") + "'");
+    fail_key(key, "expected a finite number, found " + (n.IsScalar() ? shown(n.Scalar()) : "'?'"));
   }
   if (*v < min || *v > max) {
     fail_key(key, format_significant(*v, 6) + " is outside [" + format_significant(min, 6) + ", " +
@@ -151,8 +313,8 @@ std::size_t MapReader::choice(const char* key, std::initializer_list<const char*
       ++i;
     }
   }
-  fail_key(key, "expected one of " + list(choices) + ", found '" +
-                    (n.IsScalar() ? n.Scalar() : "?") + "'");
+  fail_key(key, "expected one of " + list(choices) + ", found " +
+                    (n.IsScalar() ? shown(n.Scalar()) : "'?'"));
 }
 
 }  // namespace mpos::config

@@ -7,6 +7,7 @@
 
 #include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mpos/training/file_error.hpp"
@@ -22,6 +23,9 @@ class MapReader {
   bool has(const char* key) const;
   YAML::Node child(const char* key) const;  // a null node when absent
   std::string path_of(const char* key) const;
+
+  // "file:line:column" of a node, for messages that point at a second place.
+  std::string where(const YAML::Node& at) const;
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const;
   [[noreturn]] void fail_key(const char* key, const std::string& what) const;
@@ -46,7 +50,19 @@ class MapReader {
   std::string path_;
 };
 
-// Loads a YAML file, turning syntax errors into FileError with line and column.
+// The largest configuration file read; anything bigger is not a configuration (and a device
+// such as /dev/zero given by mistake must not be read without end).
+inline constexpr std::size_t kMaxConfigBytes = std::size_t{16} << 20;
+
+// Loads a YAML file. Throws FileError with line and column for syntax errors, and also for what
+// YAML allows but a configuration must not hold: a key given twice in one map (YAML keeps one
+// of them silently; the error names both places), a key that is not a plain name (a list, a
+// map, an alias or nothing), or more than one document. A directory, an unreadable file or one
+// larger than kMaxConfigBytes is a FileError for the file as a whole.
 YAML::Node load_yaml(const std::string& file);
+
+// A value as it is quoted in an error message: in single quotes, cut after 60 characters (a
+// 5 MB value must not make a 5 MB message).
+std::string shown(std::string_view value);
 
 }  // namespace mpos::config

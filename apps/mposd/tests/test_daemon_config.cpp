@@ -1,8 +1,15 @@
 #include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <sstream>
 
 #include "daemon_config.hpp"
 #include "mpos/training/file_error.hpp"
@@ -10,30 +17,59 @@
 namespace mpos::config {
 namespace {
 
+namespace fs = std::filesystem;
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 class DaemonConfigTest : public ::testing::Test {
  protected:
-  std::string write(const std::string& text) {
-    path_ = std::filesystem::temp_directory_path() / ("mposd_cfg_" + std::to_string(::getpid()) +
-                                                      "_" + std::to_string(counter_++) + ".yaml");
-    std::ofstream(path_) << text;
-    return path_.string();
+  DaemonConfigTest()
+      : dir_(fs::temp_directory_path() /
+             ("mposd_cfg_" + std::to_string(::getpid()) + "_" +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
   }
-  void TearDown() override { std::filesystem::remove(path_); }
+  ~DaemonConfigTest() override { fs::remove_all(dir_); }
 
-  // Expects load to fail at `line` with `what` in the message.
-  void expect_error(const std::string& text, std::size_t line, const std::string& what) {
+  std::string write(const std::string& text) {
+    const fs::path p = dir_ / ("config_" + std::to_string(counter_++) + ".yaml");
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+
+  // The control socket in this test's directory: the default /run/mpos need not exist here.
+  std::string control() const {
+    return "control: {socket: " + (dir_ / "mposd.sock").string() + "}\n";
+  }
+
+  DaemonConfig load(const std::string& text) { return load_daemon_config(write(text)); }
+
+  // Expects load to fail at `line` (and `column`, unless 0) with `what` in the message.
+  std::string expect_error(const std::string& text, std::size_t line, const std::string& what,
+                           std::size_t column = 0) {
     const std::string file = write(text);
     try {
       load_daemon_config(file);
-      FAIL() << "accepted: " << what;
+      ADD_FAILURE() << "accepted: " << what;
     } catch (const FileError& e) {
       EXPECT_EQ(e.line(), line) << e.what();
+      if (column != 0) {
+        EXPECT_EQ(e.column(), column) << e.what();
+      }
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
       EXPECT_EQ(std::string(e.what()).rfind(file, 0), 0U) << e.what();
+      return e.what();
     }
+    return "";
   }
 
-  std::filesystem::path path_;
+  fs::path dir_;
   int counter_ = 0;
 };
 
@@ -102,15 +138,85 @@ TEST_F(DaemonConfigTest, ChecksTheTrainingAndPositioningKeys) {
   expect_error("training:\n  range_mm: 20\n", 2, "training range exceeds");
   expect_error("controller:\n  kind: pid\n", 2, "kind");
   expect_error("positioning:\n  tolerance_mm: -1\n", 2, "tolerance_mm");
-  const DaemonConfig c = load_daemon_config(
-      write("robot:\n  input_tags: [In.i1]\n  request_tag: In.i1\npositioning:\n  hold_ms: "
-            "200\ntraining:\n  dofs: [Y]\n  directory: /tmp/x\ncontroller:\n  kind: "
-            "proportional\n"));
+  const DaemonConfig c = load(
+      "robot:\n  input_tags: [In.i1]\n  request_tag: In.i1\npositioning:\n  hold_ms: "
+      "200\ntraining:\n  dofs: [Y]\n  directory: /tmp/x\ncontroller:\n  kind: "
+      "proportional\n" +
+      control());
   EXPECT_EQ(c.robot.request_tag, "In.i1");
   EXPECT_DOUBLE_EQ(c.positioning.hold_ms, 200.0);
   EXPECT_EQ(c.training.dofs, std::vector<Dof>{Dof::Y});
   EXPECT_EQ(c.training.directory, "/tmp/x");
   EXPECT_EQ(c.controller.kind, ControllerKind::kProportional);
+}
+
+// yaml-cpp keeps the first of two equal keys; the second (here a limit of 1 km) was never read
+// nor checked.
+TEST_F(DaemonConfigTest, RejectsADuplicateKeyNamingBothPlaces) {
+  const std::string what = expect_error("limits:\n  max_offset_mm: 10\n  max_offset_mm: 1e9\n", 3,
+                                        "duplicate key 'limits.max_offset_mm'", 3);
+  EXPECT_NE(what.find("first at " + dir_.string() + "/"), std::string::npos) << what;
+  EXPECT_NE(what.find(".yaml:2:3)"), std::string::npos) << what;
+  expect_error("robot: {cycle_ms: 12}\nlimits: {}\nrobot: {cycle_ms: 4}\n", 3,
+               "duplicate key 'robot'", 1);
+  expect_error("signals:\n  - {name: s1, source: udp, channel: 0, channel: 5}\n", 2,
+               "duplicate key 'signals[0].channel'", 41);
+  expect_error("rt:\n  threads:\n    rsi: {priority: 90}\n    compute: {}\n    rsi: {}\n", 5,
+               "duplicate key 'rt.threads.rsi'", 5);
+  // Equal as text, however quoted: MapReader looks keys up by their text.
+  expect_error("limits:\n  max_step_mm: 0.1\n  \"max_step_mm\": 5\n", 3, "duplicate key");
+}
+
+TEST_F(DaemonConfigTest, RejectsKeysThatAreNotPlainNames) {
+  expect_error("? [a, b] : 1\n", 1, "complex key");
+  expect_error("robot:\n  ? [cycle_ms]\n  : 4\n", 2,
+               "a complex key (a list used as a key) in 'robot'");
+  expect_error("robot:\n  ? {cycle_ms: 4}\n  : 4\n", 2, "a complex key (a map used as a key)");
+  expect_error("x: &k cycle_ms\nrobot:\n  *k : 4\n", 3, "an alias as a key");
+  expect_error("robot:\n  ~: 4\n", 2, "an empty key");
+}
+
+TEST_F(DaemonConfigTest, RejectsASecondDocument) {
+  expect_error("limits: {max_offset_mm: 10}\n---\nlimits: {max_offset_mm: 1e9}\n", 2,
+               "a second YAML document");
+}
+
+TEST_F(DaemonConfigTest, RejectsADirectoryOrAHugeFileAsAWhole) {
+  try {
+    load_daemon_config(dir_.string());
+    ADD_FAILURE() << "a directory was accepted";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 0U);
+    EXPECT_EQ(std::string(e.what()), dir_.string() + ": is a directory, not a configuration file");
+  }
+  try {
+    load_daemon_config("/dev/zero");  // never ends: must not be read without bound
+    ADD_FAILURE() << "/dev/zero was accepted";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than 16 MiB"), std::string::npos) << e.what();
+  }
+}
+
+// mposd itself: bad input is exit status 2 with the reason on stderr.
+TEST_F(DaemonConfigTest, MposdCheckExitsTwoWithTheReason) {
+  const auto run = [&](const std::string& config, std::string& err) {
+    const fs::path out = dir_ / "stderr.txt";
+    const std::string cmd = std::string(MPOS_MPOSD) + " --check --config '" + config + "' 2>'" +
+                            out.string() + "' >/dev/null";
+    const int status = std::system(cmd.c_str());
+    err = read_file(out);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  std::string err;
+  const std::string complex = write("? [a, b] : 1\n");
+  EXPECT_EQ(run(complex, err), 2);
+  EXPECT_NE(err.find(complex + ":1:3: a complex key"), std::string::npos) << err;
+  EXPECT_EQ(run(dir_.string(), err), 2);
+  EXPECT_NE(err.find("is a directory"), std::string::npos) << err;
+  const std::string dup = write("limits:\n  max_offset_mm: 10\n  max_offset_mm: 1e9\n");
+  EXPECT_EQ(run(dup, err), 2);
+  EXPECT_NE(err.find(dup + ":3:3: duplicate key"), std::string::npos) << err;
+  EXPECT_EQ(run(write(control()), err), 0) << err;
 }
 
 TEST_F(DaemonConfigTest, ReportsSyntaxErrorsAndMissingFiles) {
