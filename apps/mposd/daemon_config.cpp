@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <unordered_map>
 
 #include "mpos/hal/signal_frame.hpp"
 #include "mpos/training/trace.hpp"
@@ -40,6 +41,7 @@ void read_rt(const MapReader& top, RtConfig& rt) {
   }
 }
 
+// A list of names, each at most once (hashed: a list of any length is checked in linear time).
 std::vector<std::string> read_string_list(const MapReader& r, const char* key) {
   std::vector<std::string> out;
   const YAML::Node n = r.child(key);
@@ -49,12 +51,16 @@ std::vector<std::string> read_string_list(const MapReader& r, const char* key) {
   if (!n.IsSequence()) {
     r.fail_key(key, "expected a list, e.g. [a, b]");
   }
+  std::unordered_map<std::string, YAML::Node> seen;
+  seen.reserve(n.size());
   for (const auto& item : n) {
     if (!item.IsScalar()) {
       r.fail(item, "'" + r.path_of(key) + "': expected a name");
     }
-    if (std::find(out.begin(), out.end(), item.Scalar()) != out.end()) {
-      r.fail(item, "'" + r.path_of(key) + "': '" + item.Scalar() + "' is listed twice");
+    const auto [it, inserted] = seen.emplace(item.Scalar(), item);
+    if (!inserted) {
+      r.fail(item, "'" + r.path_of(key) + "': " + shown(item.Scalar()) +
+                       " is listed twice (first at " + r.where(it->second) + ")");
     }
     out.push_back(item.Scalar());
   }
@@ -120,6 +126,11 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
   if (!list.IsSequence()) {
     top.fail_key("signals", "expected a list of signals");
   }
+  if (list.size() > kMaxSignals) {
+    top.fail_key("signals",
+                 std::to_string(list.size()) + " signals; at most " + std::to_string(kMaxSignals));
+  }
+  std::unordered_map<std::string, YAML::Node> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = "signals[" + std::to_string(i) + "]";
     const MapReader r(
@@ -130,10 +141,10 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
     if (!is_valid_signal_name(s.name)) {
       r.fail_key("name", "'" + s.name + "' is not made of [A-Za-z0-9_.-]+");
     }
-    for (const SignalConfig& other : cfg.signals) {
-      if (other.name == s.name) {
-        r.fail_key("name", "signal '" + s.name + "' is defined twice");
-      }
+    const auto [first, inserted] = names.emplace(s.name, r.child("name"));
+    if (!inserted) {
+      r.fail_key("name", "signal '" + s.name + "' is defined twice (first at " +
+                             r.where(first->second) + ")");
     }
     if (!r.has("source")) {
       r.fail_key("source", "missing (required: rsi, udp or replay)");
@@ -180,9 +191,6 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
       r.fail_key("max_jump", "must be positive (leave it out for no plausibility bound)");
     }
     cfg.signals.push_back(s);
-  }
-  if (cfg.signals.size() > kMaxSignals) {
-    top.fail_key("signals", "at most " + std::to_string(kMaxSignals) + " signals");
   }
 }
 

@@ -219,6 +219,29 @@ TEST_F(DaemonConfigTest, MposdCheckExitsTwoWithTheReason) {
   EXPECT_EQ(run(write(control()), err), 0) << err;
 }
 
+// read_string_list compared each name with all before it: 200 000 tags took more than 20 s.
+TEST_F(DaemonConfigTest, ChecksLongListsForDuplicatesInLinearTime) {
+  std::string tags;
+  for (int i = 0; i < 200000; ++i) {
+    tags += (i == 0 ? "t" : ", t") + std::to_string(i);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::string what =
+      expect_error("robot:\n  input_tags: [" + tags + ", t7]\n", 2, "'t7' is listed twice");
+  EXPECT_NE(what.find(".yaml:2:44)"), std::string::npos) << what;  // first at: the first t7
+  std::cout << "a configuration of 200 000 tags checked in "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
+            << " s\n";
+  expect_error("training:\n  dofs: [X, Y, X]\n", 2, "'X' is listed twice");
+  // Signals are counted before each is read and compared.
+  std::string signals;
+  for (int i = 0; i < 100000; ++i) {
+    signals +=
+        (i == 0 ? "{name: s" : ", {name: s") + std::to_string(i) + ", source: udp, channel: 0}";
+  }
+  expect_error("signals: [" + signals + "]\n", 1, "100000 signals; at most 64");
+}
+
 TEST_F(DaemonConfigTest, ReportsSyntaxErrorsAndMissingFiles) {
   expect_error("robot: [\n", 2, "not valid YAML");
   EXPECT_THROW(load_daemon_config("/nonexistent/mposd.yaml"), FileError);
