@@ -24,7 +24,8 @@ add_executable(mposd main.cpp)
 target_link_libraries(mposd PRIVATE mposd_core CLI11::CLI11 mpos_warnings)
 
 if(MPOS_BUILD_TESTS)
-  mpos_add_gtest(mposd_tests tests/test_daemon_config.cpp LIBS mposd_core)
+  mpos_add_gtest(mposd_tests tests/test_daemon_config.cpp tests/test_control_socket.cpp
+                 LIBS mposd_core)
   # Some cases run mposd itself, as a user does.
   target_compile_definitions(mposd_tests PRIVATE MPOS_MPOSD="$<TARGET_FILE:mposd>")
   add_dependencies(mposd_tests mposd)

@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 namespace mpos::daemon {
@@ -62,20 +63,84 @@ void write_all(int fd, const std::string& text) {
   }
 }
 
+const char* kind_of(mode_t mode) {
+  if (S_ISREG(mode)) {
+    return "a regular file";
+  }
+  if (S_ISDIR(mode)) {
+    return "a directory";
+  }
+  if (S_ISLNK(mode)) {
+    return "a symbolic link";
+  }
+  if (S_ISFIFO(mode)) {
+    return "a named pipe";
+  }
+  if (S_ISCHR(mode) || S_ISBLK(mode)) {
+    return "a device";
+  }
+  return "a file that is not a socket";
+}
+
+// Whether a process accepts connections on the socket at `addr` (a stale socket file refuses
+// them). Non-blocking, so a live daemon with a full backlog does not hold this up: it counts as
+// live.
+bool socket_is_live(const sockaddr_un& addr, const std::string& path) {
+  const int probe = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (probe < 0) {
+    fail("cannot create a socket to probe", path);
+  }
+  const int r = ::connect(probe, reinterpret_cast<const sockaddr*>(&addr), sizeof addr);
+  const int err = errno;
+  ::close(probe);
+  if (r == 0 || err == EAGAIN || err == EINPROGRESS) {
+    return true;
+  }
+  if (err == ECONNREFUSED) {
+    return false;
+  }
+  errno = err;
+  fail("cannot probe the control socket", path);
+}
+
 }  // namespace
 
+void check_socket_path(const std::string& path) {
+  address_of(path);  // empty or too long
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) {
+    dir = ".";
+  }
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0) {
+    throw std::runtime_error("control socket " + path + ": directory " + dir.string() + ": " +
+                             std::strerror(errno));
+  }
+  if (!S_ISDIR(st.st_mode)) {
+    throw std::runtime_error("control socket " + path + ": " + dir.string() +
+                             " is not a directory");
+  }
+  if (::lstat(path.c_str(), &st) == 0 && !S_ISSOCK(st.st_mode)) {
+    throw std::runtime_error("control socket path " + path + " holds " + kind_of(st.st_mode) +
+                             ", not a socket; mposd replaces only a stale socket (remove it or "
+                             "choose another path)");
+  }
+}
+
 ControlSocket::ControlSocket(std::string path, int mode) : path_(std::move(path)) {
+  check_socket_path(path_);
   const sockaddr_un addr = address_of(path_);
-  // A socket file nobody answers on is left over from a crash: replace it.
-  try {
-    control_request(path_, "ping", 200);
-    throw std::runtime_error("another mposd is already serving " + path_);
-  } catch (const std::runtime_error& e) {
-    if (std::string(e.what()).rfind("another", 0) == 0) {
-      throw;
+  struct stat st {};
+  if (::lstat(path_.c_str(), &st) == 0) {
+    // A socket (check_socket_path let nothing else through); nobody answering on it means it is
+    // left over from a crash: replace it.
+    if (socket_is_live(addr, path_)) {
+      throw std::runtime_error("another mposd is already serving " + path_);
+    }
+    if (::unlink(path_.c_str()) != 0 && errno != ENOENT) {
+      fail("cannot remove the stale control socket", path_);
     }
   }
-  ::unlink(path_.c_str());
   fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) {
     fail("cannot create the control socket", path_);
@@ -83,12 +148,14 @@ ControlSocket::ControlSocket(std::string path, int mode) : path_(std::move(path)
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
     const int err = errno;
     ::close(fd_);
+    fd_ = -1;
     errno = err;
     fail("cannot bind the control socket", path_);
   }
   if (::chmod(path_.c_str(), static_cast<mode_t>(mode)) != 0 || ::listen(fd_, 8) != 0) {
     const int err = errno;
     ::close(fd_);
+    fd_ = -1;
     ::unlink(path_.c_str());
     errno = err;
     fail("cannot set up the control socket", path_);
@@ -102,8 +169,7 @@ ControlSocket::~ControlSocket() {
   }
 }
 
-bool ControlSocket::serve_one(int timeout_ms,
-                              const std::function<std::string(const std::string&)>& handle) {
+bool ControlSocket::serve_one(int timeout_ms, const Handler& handle) {
   pollfd p{fd_, POLLIN, 0};
   if (::poll(&p, 1, timeout_ms) <= 0) {
     return false;

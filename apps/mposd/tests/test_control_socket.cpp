@@ -1,0 +1,218 @@
+// The control socket over real Unix sockets: what it replaces at its path.
+
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "control_socket.hpp"
+
+namespace mpos::daemon {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// A client's end, opened by hand so the tests decide when (or whether) it talks and reads.
+class RawClient {
+ public:
+  explicit RawClient(const std::string& path) {
+    fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
+    if (fd_ < 0 || ::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+      throw std::runtime_error("cannot connect to " + path + ": " + std::strerror(errno));
+    }
+  }
+  RawClient(const RawClient&) = delete;
+  RawClient& operator=(const RawClient&) = delete;
+  ~RawClient() { ::close(fd_); }
+
+  // Sends as much as the socket takes; false once the server has gone.
+  bool send_text(const std::string& text) const {
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t n = ::send(fd_, text.data() + done, text.size() - done, MSG_NOSIGNAL);
+      if (n <= 0) {
+        return false;
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    return true;
+  }
+
+  // Whether the server sent something or closed the connection, without waiting.
+  bool heard_from_server() const {
+    pollfd p{fd_, POLLIN, 0};
+    return ::poll(&p, 1, 0) > 0;
+  }
+
+  // Reads until the server closes (or resets) the connection.
+  std::string read_to_end() const {
+    std::string text;
+    char buf[65536];
+    while (true) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 20000) <= 0) {  // a liveness bound, not a timing check
+        ADD_FAILURE() << "the server neither answered nor closed";
+        return text;
+      }
+      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) {
+        return text;
+      }
+      text.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+class ControlSocketTest : public ::testing::Test {
+ protected:
+  ControlSocketTest()
+      : dir_(fs::temp_directory_path() /
+             ("mposd_ctl_" + std::to_string(::getpid()) + "_" +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name())),
+        path_((dir_ / "s.sock").string()) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  ~ControlSocketTest() override { fs::remove_all(dir_); }
+
+  // Serves with `handler` until `done()` says so; false if it never does (a liveness bound of
+  // 20 s, far above what any case needs: the tests assert outcomes, not times).
+  template <typename Done>
+  static bool serve_until(ControlSocket& socket, const ControlSocket::Handler& handler, Done done) {
+    const auto give_up = Clock::now() + std::chrono::seconds(20);
+    while (!done()) {
+      if (Clock::now() > give_up) {
+        return false;
+      }
+      socket.serve_one(10, handler);
+    }
+    return true;
+  }
+
+  // control_request, as the mpos CLI sends it, answered by `socket` on this thread.
+  static std::string request(ControlSocket& socket, const ControlSocket::Handler& handler,
+                             const std::string& path, const std::string& line) {
+    auto reply = std::async(std::launch::async, [&] { return control_request(path, line); });
+    EXPECT_TRUE(serve_until(socket, handler, [&] {
+      return reply.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+    }));
+    return reply.get();
+  }
+
+  static std::string echo(const std::string& line) {
+    if (line == "ping") {
+      return "pong";
+    }
+    return "error: unknown request '" + line + "'";
+  }
+
+  fs::path dir_;
+  std::string path_;
+};
+
+TEST_F(ControlSocketTest, AnswersTheCliClient) {
+  ControlSocket socket(path_, 0660);
+  EXPECT_EQ(request(socket, echo, path_, "ping"), "pong\n");
+  EXPECT_EQ(request(socket, echo, path_, "nope"), "error: unknown request 'nope'\n");
+  EXPECT_EQ((fs::status(path_).permissions() & fs::perms::all),
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                fs::perms::group_write);
+}
+
+TEST_F(ControlSocketTest, ReplacesAStaleSocket) {
+  {
+    // A socket file left behind by a crash: bound, then closed without unlinking.
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::memcpy(addr.sun_path, path_.c_str(), path_.size() + 1);
+    ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
+    ::close(fd);
+  }
+  ASSERT_TRUE(fs::is_socket(fs::symlink_status(path_)));
+  ControlSocket socket(path_, 0600);
+  EXPECT_EQ(request(socket, echo, path_, "ping"), "pong\n");
+}
+
+TEST_F(ControlSocketTest, RefusesALiveSocket) {
+  const ControlSocket first(path_, 0600);
+  try {
+    const ControlSocket second(path_, 0600);
+    FAIL() << "two daemons on one socket";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("another mposd is already serving " + path_),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// mposd deleted whatever was at the path; only a stale socket may go.
+TEST_F(ControlSocketTest, RefusesAndKeepsAnythingThatIsNotASocket) {
+  const auto expect_refused = [&](const std::string& what) {
+    try {
+      const ControlSocket socket(path_, 0600);
+      ADD_FAILURE() << "replaced " << what;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path_ + " holds " + what + ", not a socket"),
+                std::string::npos)
+          << e.what();
+    }
+  };
+  std::ofstream(path_) << "keep me";
+  expect_refused("a regular file");
+  std::ifstream in(path_);
+  std::stringstream kept;
+  kept << in.rdbuf();
+  EXPECT_EQ(kept.str(), "keep me");
+  fs::remove(path_);
+
+  fs::create_directory(path_);
+  expect_refused("a directory");
+  EXPECT_TRUE(fs::is_directory(path_));
+  fs::remove(path_);
+
+  std::ofstream(dir_ / "target") << "keep me too";
+  fs::create_symlink(dir_ / "target", path_);
+  expect_refused("a symbolic link");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(path_)));
+  EXPECT_TRUE(fs::exists(dir_ / "target"));
+  fs::remove(path_);
+
+  fs::create_symlink(dir_ / "nowhere", path_);
+  expect_refused("a symbolic link");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(path_)));
+}
+
+TEST_F(ControlSocketTest, NamesAPathThatCannotBeBound) {
+  EXPECT_THROW(ControlSocket((dir_ / "missing" / "s.sock").string(), 0600), std::runtime_error);
+  EXPECT_THROW(ControlSocket("/tmp/" + std::string(200, 'x'), 0600), std::runtime_error);
+  try {
+    check_socket_path((dir_ / "missing" / "s.sock").string());
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("directory " + (dir_ / "missing").string()),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mpos::daemon
