@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 namespace mpos::daemon {
@@ -49,34 +50,74 @@ rt::LoopParams loop_params(const config::DaemonConfig& cfg, const Model* model) 
   return p;
 }
 
-void build_active_model(const Model& model, const config::DaemonConfig& cfg, std::uint64_t version,
-                        const std::vector<ModelVariantSolution>& without, rt::ActiveModel& a) {
-  a = rt::ActiveModel{};
-  a.version = version;
-  a.params = loop_params(cfg, &model);
+ModelFiles read_model_files(const std::string& path) {
+  ModelFiles out{read_model(path), std::nullopt, {}};
+  const Model& model = out.model;
+  std::error_code ec;
+  if (model.source_trace.empty() || !std::filesystem::exists(model.source_trace, ec)) {
+    out.note = "the model's trace '" + model.source_trace +
+               "' is not readable; no drop models (a lost signal stops motion)";
+    return out;
+  }
+  if (!model.trace_digest.empty() && file_digest(model.source_trace) != model.trace_digest) {
+    out.note = model.source_trace + " changed since the model was solved; no drop models";
+    return out;
+  }
+  out.trace = read_trace(model.source_trace);
+  try {
+    // What solving the drop models needs of the trace.
+    signal_columns(*out.trace, model.signals);
+    dof_columns(*out.trace, model.dofs);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("the model's trace " + model.source_trace + ": " + e.what());
+  }
+  return out;
+}
+
+namespace {
+
+std::size_t signal_slot(const Model& model, std::size_t i, const config::DaemonConfig& cfg) {
+  const auto it =
+      std::find_if(cfg.signals.begin(), cfg.signals.end(),
+                   [&](const config::SignalConfig& s) { return s.name == model.signals[i]; });
+  if (it == cfg.signals.end()) {
+    throw std::invalid_argument("the model uses signal '" + model.signals[i] +
+                                "', which the configuration does not define");
+  }
+  return static_cast<std::size_t>(it - cfg.signals.begin());
+}
+
+}  // namespace
+
+void check_model_fits(const Model& model, const config::DaemonConfig& cfg) {
   if (model.signals.size() > kMaxSignals || model.dofs.size() > kMaxDofs) {
     throw std::invalid_argument("the model has more signals or DOFs than mposd holds");
   }
-  a.signals = static_cast<std::uint32_t>(model.signals.size());
-  a.dofs = static_cast<std::uint32_t>(model.dofs.size());
   for (std::size_t i = 0; i < model.signals.size(); ++i) {
-    const auto it =
-        std::find_if(cfg.signals.begin(), cfg.signals.end(),
-                     [&](const config::SignalConfig& s) { return s.name == model.signals[i]; });
-    if (it == cfg.signals.end()) {
-      throw std::invalid_argument("the model uses signal '" + model.signals[i] +
-                                  "', which the configuration does not define");
-    }
-    a.frame_index[i] = static_cast<std::uint8_t>(it - cfg.signals.begin());
-    a.s0[static_cast<Eigen::Index>(i)] = model.nominal_s[static_cast<Eigen::Index>(i)];
+    signal_slot(model, i, cfg);
   }
-  for (std::size_t j = 0; j < model.dofs.size(); ++j) {
-    const Dof d = model.dofs[j];
+  for (const Dof d : model.dofs) {
     if (std::find(cfg.robot.dofs.begin(), cfg.robot.dofs.end(), d) == cfg.robot.dofs.end()) {
       throw std::invalid_argument("the model controls " + std::string(dof_name(d)) +
                                   ", which robot.dofs does not drive");
     }
-    a.dof[j] = d;
+  }
+}
+
+void build_active_model(const Model& model, const config::DaemonConfig& cfg, std::uint64_t version,
+                        const std::vector<ModelVariantSolution>& without, rt::ActiveModel& a) {
+  check_model_fits(model, cfg);
+  a = rt::ActiveModel{};
+  a.version = version;
+  a.params = loop_params(cfg, &model);
+  a.signals = static_cast<std::uint32_t>(model.signals.size());
+  a.dofs = static_cast<std::uint32_t>(model.dofs.size());
+  for (std::size_t i = 0; i < model.signals.size(); ++i) {
+    a.frame_index[i] = static_cast<std::uint8_t>(signal_slot(model, i, cfg));
+    a.s0[static_cast<Eigen::Index>(i)] = model.nominal_s[static_cast<Eigen::Index>(i)];
+  }
+  for (std::size_t j = 0; j < model.dofs.size(); ++j) {
+    a.dof[j] = model.dofs[j];
   }
   a.jacobian.topLeftCorner(model.jacobian.rows(), model.jacobian.cols()) = model.jacobian;
   for (std::size_t i = 0; i < without.size() && i < model.signals.size(); ++i) {

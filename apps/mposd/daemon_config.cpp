@@ -2,15 +2,56 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <exception>
+#include <span>
 #include <unordered_map>
+#include <utility>
 
+#include "active_model_builder.hpp"
+#include "control_socket.hpp"
+#include "mpos/hal/robot_link.hpp"
 #include "mpos/hal/signal_frame.hpp"
+#include "mpos/net/udp_socket.hpp"
+#include "mpos/replay/trace_replay_source.hpp"
+#include "mpos/rsi/limits.hpp"
+#include "mpos/rsi/reply_layout.hpp"
+#include "mpos/rsi/tag_set.hpp"
 #include "mpos/training/trace.hpp"
+#include "mpos/udp/signal_datagram.hpp"
 #include "yaml_reader.hpp"
 
 namespace mpos::config {
 
 namespace {
+
+// The reason a start-up check gave, for a config error message. Such reasons quote the value,
+// and a 5 MB value must not make a 5 MB message: a long one keeps its start and its end (where
+// the reason is), without the middle.
+std::string reason(const std::exception& e) {
+  constexpr std::size_t kKept = 150;
+  std::string what = e.what();
+  if (what.size() <= 3 * kKept) {
+    return what;
+  }
+  const auto boundary = [&](std::size_t at) {  // not inside a UTF-8 sequence
+    while (at > 0 && (static_cast<unsigned char>(what[at]) & 0xC0U) == 0x80U) {
+      --at;
+    }
+    return at;
+  };
+  const std::size_t head = boundary(kKept);
+  const std::size_t tail = boundary(what.size() - kKept);
+  return what.substr(0, head) + "…[" + std::to_string(tail - head) + " bytes]…" + what.substr(tail);
+}
+
+// An IPv4 address as the sockets take it (net::make_endpoint, as start-up calls it).
+void check_ipv4(const MapReader& r, const char* key, const std::string& address) {
+  try {
+    net::make_endpoint(address, 0);
+  } catch (const std::invalid_argument& e) {
+    r.fail_key(key, reason(e));
+  }
+}
 
 void read_thread(const MapReader& parent, const char* key, ThreadConfig& t) {
   if (!parent.has(key)) {
@@ -42,7 +83,9 @@ void read_rt(const MapReader& top, RtConfig& rt) {
 }
 
 // A list of names, each at most once (hashed: a list of any length is checked in linear time).
-std::vector<std::string> read_string_list(const MapReader& r, const char* key) {
+// `items` receives the list's nodes, for errors found later.
+std::vector<std::string> read_string_list(const MapReader& r, const char* key,
+                                          std::vector<YAML::Node>* items = nullptr) {
   std::vector<std::string> out;
   const YAML::Node n = r.child(key);
   if (!n) {
@@ -63,8 +106,75 @@ std::vector<std::string> read_string_list(const MapReader& r, const char* key) {
                        " is listed twice (first at " + r.where(it->second) + ")");
     }
     out.push_back(item.Scalar());
+    if (items != nullptr) {
+      items->push_back(item);
+    }
   }
   return out;
+}
+
+// Tags as the RSI link compiles them at start-up (rsi::TagSet: names, duplicates, a name used
+// both as a text element and as a group, at most rsi::kMaxTags); `at(i)` fails at tag i.
+template <typename FailAt>
+void check_tags(const std::vector<std::string>& tags, const FailAt& at) {
+  try {
+    const rsi::TagSet set{std::span<const std::string>(tags)};
+    return;
+  } catch (const std::invalid_argument&) {
+    // Located below: the shortest prefix TagSet refuses ends with the tag at fault.
+  }
+  for (std::size_t k = 1; k <= tags.size(); ++k) {
+    try {
+      const rsi::TagSet set{std::span<const std::string>(tags.data(), k)};
+    } catch (const std::invalid_argument& e) {
+      at(k - 1, reason(e));
+    }
+  }
+}
+
+// The robot's input tags: at most what a packet carries (hal::kMaxRobotTags, rsi::kMaxTags),
+// each one the RSI codec can read.
+void check_input_tags(const MapReader& r, const std::vector<std::string>& tags,
+                      const std::vector<YAML::Node>& items) {
+  constexpr std::size_t kMostTags = std::min(kMaxRobotTags, rsi::kMaxTags);
+  if (tags.size() > kMostTags) {
+    r.fail_key("input_tags", std::to_string(tags.size()) + " tags; RSI carries at most " +
+                                 std::to_string(kMostTags) + " per direction");
+  }
+  check_tags(tags, [&](std::size_t i, const std::string& why) {
+    r.fail(items[i], "'" + r.path_of("input_tags") + "': " + why);
+  });
+}
+
+// The reply's layout as the RSI link builds it at start-up (rsi::ReplyLayout): the sensor type
+// must fit an XML attribute and the codec's buffer, the output tags must be valid, distinct and
+// not elements mpos writes itself (the correction, IPOC).
+void check_reply(const MapReader& r, const RobotConfig& robot) {
+  try {
+    const rsi::ReplyLayout layout(robot.sensor_type);
+  } catch (const std::invalid_argument& e) {
+    r.fail_key("sensor_type", reason(e));
+  }
+  std::vector<const char*> keys;
+  std::vector<std::string> tags;
+  for (const auto& [key, tag] :
+       {std::pair<const char*, const std::string*>{"status_tag", &robot.status_tag},
+        {"done_tag", &robot.done_tag},
+        {"fault_tag", &robot.fault_tag}}) {
+    if (!tag->empty()) {
+      keys.push_back(key);
+      tags.push_back(*tag);
+    }
+  }
+  check_tags(tags, [&](std::size_t i, const std::string& why) { r.fail_key(keys[i], why); });
+  for (std::size_t i = 0; i < tags.size(); ++i) {
+    try {
+      const rsi::ReplyLayout layout(robot.sensor_type,
+                                    rsi::TagSet{std::span<const std::string>(&tags[i], 1)});
+    } catch (const std::invalid_argument& e) {
+      r.fail_key(keys[i], reason(e));
+    }
+  }
 }
 
 std::vector<Dof> read_dof_list(const MapReader& r, const char* key);
@@ -78,8 +188,10 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
                      "correction_mode", "silence_cycles", "dofs", "input_tags", "status_tag",
                      "done_tag", "fault_tag", "request_tag"});
   r.optional("listen_address", robot.listen_address);
+  check_ipv4(r, "listen_address", robot.listen_address);
   r.optional("listen_port", robot.listen_port, 1, 65535);
   r.optional("robot_address", robot.robot_address);
+  check_ipv4(r, "robot_address", robot.robot_address);
   r.optional("cycle_ms", robot.cycle_ms, 1, 100);
   if (robot.cycle_ms != 4 && robot.cycle_ms != 12) {
     r.fail_key("cycle_ms", "RSI runs at 4 ms (KRC4 IPO_FAST) or 12 ms (KRC2, IPO)");
@@ -92,14 +204,17 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
   if (r.has("dofs")) {
     robot.dofs = read_dof_list(r, "dofs");
   }
-  robot.input_tags = read_string_list(r, "input_tags");
+  std::vector<YAML::Node> tag_items;
+  robot.input_tags = read_string_list(r, "input_tags", &tag_items);
+  check_input_tags(r, robot.input_tags, tag_items);
   r.optional("status_tag", robot.status_tag);
   r.optional("done_tag", robot.done_tag);
   r.optional("fault_tag", robot.fault_tag);
+  check_reply(r, robot);
   r.optional("request_tag", robot.request_tag);
   if (!robot.request_tag.empty() && std::find(robot.input_tags.begin(), robot.input_tags.end(),
                                               robot.request_tag) == robot.input_tags.end()) {
-    r.fail_key("request_tag", "'" + robot.request_tag + "' is not one of robot.input_tags");
+    r.fail_key("request_tag", shown(robot.request_tag) + " is not one of robot.input_tags");
   }
 }
 
@@ -118,6 +233,13 @@ std::vector<Dof> read_dof_list(const MapReader& r, const char* key) {
   return dofs;
 }
 
+MapReader signal_reader(const YAML::Node& node, const std::string& file, std::string path) {
+  return {node,
+          file,
+          std::move(path),
+          {"name", "source", "tag", "channel", "column", "min", "max", "timeout_ms", "max_jump"}};
+}
+
 void read_signals(const MapReader& top, DaemonConfig& cfg) {
   const YAML::Node list = top.child("signals");
   if (!list) {
@@ -133,13 +255,11 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
   std::unordered_map<std::string, YAML::Node> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = "signals[" + std::to_string(i) + "]";
-    const MapReader r(
-        list[i], top.file(), path,
-        {"name", "source", "tag", "channel", "column", "min", "max", "timeout_ms", "max_jump"});
+    const MapReader r = signal_reader(list[i], top.file(), path);
     SignalConfig s;
     r.required("name", s.name);
     if (!is_valid_signal_name(s.name)) {
-      r.fail_key("name", "'" + s.name + "' is not made of [A-Za-z0-9_.-]+");
+      r.fail_key("name", shown(s.name) + " is not made of [A-Za-z0-9_.-]+");
     }
     const auto [first, inserted] = names.emplace(s.name, r.child("name"));
     if (!inserted) {
@@ -157,7 +277,7 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
       r.required("tag", s.tag);
       const auto& tags = cfg.robot.input_tags;
       if (std::find(tags.begin(), tags.end(), s.tag) == tags.end()) {
-        r.fail_key("tag", "'" + s.tag + "' is not one of robot.input_tags");
+        r.fail_key("tag", shown(s.tag) + " is not one of robot.input_tags");
       }
     } else if (r.has("tag")) {
       r.fail_key("tag", "only for source: rsi");
@@ -166,7 +286,8 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
       if (!r.has("channel")) {
         r.fail_key("channel", "missing (required for source: udp)");
       }
-      r.optional("channel", s.channel, 0, 255);
+      // The datagram's values (udp::kMaxValues), as the UDP signal source takes them.
+      r.optional("channel", s.channel, 0, static_cast<int>(udp::kMaxValues) - 1);
     } else if (r.has("channel")) {
       r.fail_key("channel", "only for source: udp");
     }
@@ -191,6 +312,44 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
       r.fail_key("max_jump", "must be positive (leave it out for no plausibility bound)");
     }
     cfg.signals.push_back(s);
+  }
+}
+
+// The replay trace as start-up loads it (read_trace, then TraceReplaySource, which wants every
+// column the signals name).
+void check_replay(const MapReader& top, const DaemonConfig& cfg) {
+  std::vector<replay::ReplayChannel> channels;
+  std::vector<std::size_t> signal_of;
+  for (std::size_t i = 0; i < cfg.signals.size(); ++i) {
+    if (cfg.signals[i].source == SourceKind::kReplay) {
+      channels.push_back({cfg.signals[i].column, i});
+      signal_of.push_back(i);
+    }
+  }
+  if (channels.empty()) {
+    return;
+  }
+  const MapReader r(top.child("replay"), top.file(), "replay", {"trace", "loop"});
+  Trace trace;
+  try {
+    trace = read_trace(cfg.replay.trace);
+  } catch (const std::exception& e) {
+    r.fail_key("trace", "the trace does not load: " + reason(e));
+  }
+  for (std::size_t k = 0; k < channels.size(); ++k) {
+    const auto& names = trace.signals;
+    if (std::find(names.begin(), names.end(), channels[k].column) == names.end()) {
+      const std::string path = "signals[" + std::to_string(signal_of[k]) + "]";
+      const MapReader sr = signal_reader(top.child("signals")[signal_of[k]], top.file(), path);
+      sr.fail_key(
+          sr.has("column") ? "column" : "name",
+          "the replay trace " + cfg.replay.trace + " has no signal " + shown(channels[k].column));
+    }
+  }
+  try {
+    const replay::TraceReplaySource source(std::move(trace), channels, cfg.replay.loop);
+  } catch (const std::invalid_argument& e) {
+    r.fail_key("trace", reason(e));
   }
 }
 
@@ -242,6 +401,67 @@ void read_training(const MapReader& top, DaemonConfig& cfg) {
   }
 }
 
+void read_udp_stream(const MapReader& top, DaemonConfig& cfg) {
+  UdpStreamConfig& u = cfg.udp_stream;
+  const bool stream = std::any_of(cfg.signals.begin(), cfg.signals.end(),
+                                  [](const auto& s) { return s.source == SourceKind::kUdpStream; });
+  // The UDP stream and the robot link bind one UDP socket each at start-up: the same port on
+  // overlapping addresses cannot both be bound.
+  const auto shares_robot_port = [&] {
+    const std::string& a = u.listen_address;
+    const std::string& b = cfg.robot.listen_address;
+    return stream && u.port == cfg.robot.listen_port &&
+           (a == b || a == "0.0.0.0" || b == "0.0.0.0");
+  };
+  const std::string conflict =
+      "is robot.listen_port too: the stream and the robot link cannot share it";
+  if (!top.has("udp_stream")) {
+    if (shares_robot_port()) {
+      top.fail_key("udp_stream", "the default port " + std::to_string(u.port) + " " + conflict);
+    }
+    return;
+  }
+  const MapReader r(top.child("udp_stream"), top.file(), "udp_stream", {"listen_address", "port"});
+  r.optional("listen_address", u.listen_address);
+  check_ipv4(r, "listen_address", u.listen_address);
+  r.optional("port", u.port, 1, 65535);
+  if (shares_robot_port()) {
+    r.fail_key("port", "port " + std::to_string(u.port) + " " + conflict);
+  }
+}
+
+// Where start-up creates the control socket (ControlSocket checks the same before binding).
+void check_control_socket(const MapReader& top, const ControlConfig& control) {
+  try {
+    daemon::check_socket_path(control.socket);
+  } catch (const std::runtime_error& e) {
+    if (top.has("control")) {
+      const MapReader r(top.child("control"), top.file(), "control", {"socket", "mode"});
+      r.fail_key("socket", reason(e));
+    }
+    top.fail_key("control", "the default control.socket: " + reason(e));
+  }
+}
+
+// The model as start-up loads and activates it: the file and its trace load, the trace has the
+// model's signals and DOFs, and the model fits this configuration.
+void check_model(const MapReader& top, const DaemonConfig& cfg) {
+  if (cfg.model.empty()) {
+    return;
+  }
+  daemon::ModelFiles files;
+  try {
+    files = daemon::read_model_files(cfg.model);
+  } catch (const std::exception& e) {
+    top.fail_key("model", "the model does not load: " + reason(e));
+  }
+  try {
+    daemon::check_model_fits(files.model, cfg);
+  } catch (const std::invalid_argument& e) {
+    top.fail_key("model", "the model does not fit this configuration: " + reason(e));
+  }
+}
+
 }  // namespace
 
 DaemonConfig load_daemon_config(const std::string& file) {
@@ -260,11 +480,8 @@ DaemonConfig load_daemon_config(const std::string& file) {
     r.optional("loop", cfg.replay.loop);
   }
   read_signals(top, cfg);
-  if (top.has("udp_stream")) {
-    const MapReader r(top.child("udp_stream"), file, "udp_stream", {"listen_address", "port"});
-    r.optional("listen_address", cfg.udp_stream.listen_address);
-    r.optional("port", cfg.udp_stream.port, 1, 65535);
-  }
+  check_replay(top, cfg);
+  read_udp_stream(top, cfg);
   top.optional("model", cfg.model);
   if (top.has("controller")) {
     const MapReader r(
@@ -337,6 +554,8 @@ DaemonConfig load_daemon_config(const std::string& file) {
       cfg.control.mode = static_cast<int>(bits);
     }
   }
+  check_control_socket(top, cfg.control);
+  check_model(top, cfg);
   return cfg;
 }
 

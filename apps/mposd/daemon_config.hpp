@@ -145,8 +145,12 @@ struct DaemonConfig {
   ControlConfig control;
 };
 
-// Throws FileError (file:line:column: reason) for syntax errors, unknown or missing keys, bad
-// values and inconsistencies (a signal naming an RSI tag that is not an input tag, …).
+// Throws FileError (file:line:column: reason) for syntax errors, duplicate, unknown or missing
+// keys, bad values and inconsistencies (a signal naming an RSI tag that is not an input tag, …),
+// and for everything the daemon's start-up would refuse because of the configuration: addresses
+// that are not IPv4, RSI tags or a sensor type the RSI link does not accept, a model or replay
+// trace that does not load or does not fit, a control socket path that cannot be bound. What it
+// cannot know without starting (a port in use, real-time rights) is left to start-up.
 DaemonConfig load_daemon_config(const std::string& file);
 
 }  // namespace mpos::config

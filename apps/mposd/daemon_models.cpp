@@ -3,7 +3,6 @@
 
 #include <bit>
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 
 #include "active_model_builder.hpp"
@@ -74,24 +73,15 @@ void Daemon::activate(const Model& model, const std::string& path, std::optional
 }
 
 void Daemon::load_model(const std::string& path) {
-  const Model model = read_model(path);
-  std::optional<Trace> trace;
-  std::vector<ModelVariantSolution> without;
   // The drop models come from the model's own trace; without it, losing a signal stops safely.
-  std::error_code ec;
-  if (!model.source_trace.empty() && std::filesystem::exists(model.source_trace, ec)) {
-    if (!model.trace_digest.empty() && file_digest(model.source_trace) != model.trace_digest) {
-      std::cerr << "mposd: warning: " << model.source_trace
-                << " changed since the model was solved; no drop models\n";
-    } else {
-      trace = read_trace(model.source_trace);
-      without = solve_single_drops(*trace, model);
-    }
+  ModelFiles files = read_model_files(path);
+  std::vector<ModelVariantSolution> without;
+  if (files.trace) {
+    without = solve_single_drops(*files.trace, files.model);
   } else {
-    std::cerr << "mposd: warning: the model's trace '" << model.source_trace
-              << "' is not readable; no drop models (a lost signal stops motion)\n";
+    std::cerr << "mposd: warning: " << files.note << "\n";
   }
-  activate(model, path, std::move(trace), std::move(without));
+  activate(files.model, path, std::move(files.trace), std::move(without));
 }
 
 std::string Daemon::start_training(bool force) {

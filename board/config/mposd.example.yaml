@@ -17,11 +17,13 @@ robot:
   listen_port: 49152        # UDP port, as in the robot's RSI Ethernet config (default 49152)
   robot_address: 127.0.0.1  # only datagrams from this address are answered (default 127.0.0.1)
   cycle_ms: 12              # 12 (KRC2, IPO) or 4 (KRC4, IPO_FAST) (default 12)
-  sensor_type: ImFree       # the <Sen Type="…"> the controller expects (its SENTYPE) (default ImFree)
+  sensor_type: ImFree       # the <Sen Type="…"> the controller expects (its SENTYPE): 1..31 printable
+                            # ASCII characters, none of " ' < > & (default ImFree)
   correction_mode: relative # relative: each RKorr adds to the offset; absolute: RKorr is the offset
   silence_cycles: 10        # cycles without a packet before the robot counts as gone (default 10)
   dofs: [X, Y, Z]           # RKorr components mposd drives; the others are sent as 0 (default X, Y, Z)
-  input_tags: [AK.A1, AK.A2, AK.A3, AK.A4, In.i1]  # values read from <Rob>: Name or Group.attr (default none)
+  input_tags: [AK.A1, AK.A2, AK.A3, AK.A4, In.i1]  # values read from <Rob>: Name or Group.attr, at
+                            # most 32, each part [A-Za-z_][A-Za-z0-9_]*, ≤ 31 characters (default none)
   status_tag: DiO           # output tags written in <Sen> for the robot program (default: not sent)
   done_tag: Out.o1
   fault_tag: Out.o2
@@ -33,7 +35,8 @@ acquisition_hz: 250         # signal acquisition rate, Hz (default 250)
 signals:                    # the signals, in order; at most 64
   - name: s1
     source: rsi             # rsi (a robot input tag), udp (the UDP signal stream) or replay (a trace)
-    tag: AK.A1              # rsi: one of robot.input_tags
+    tag: AK.A1              # rsi: one of robot.input_tags (udp: `channel: 0..63`, the value's index
+                            # in the datagram; replay: `column`, the trace's signal, default the name)
     min: 20.0               # valid range, signal units; outside it the sample is invalid (default none)
     max: 150.0
     timeout_ms: 50          # a value older than this is invalid, ms (default 100)

@@ -13,6 +13,9 @@
 
 #include "daemon_config.hpp"
 #include "mpos/training/file_error.hpp"
+#include "mpos/training/model_file.hpp"
+#include "mpos/training/solver.hpp"
+#include "mpos/training/trace.hpp"
 
 namespace mpos::config {
 namespace {
@@ -24,6 +27,14 @@ std::string read_file(const fs::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
 }
 
 class DaemonConfigTest : public ::testing::Test {
@@ -74,8 +85,11 @@ class DaemonConfigTest : public ::testing::Test {
 };
 
 TEST_F(DaemonConfigTest, TheShippedExampleLoadsWithItsValues) {
+  const std::string example =
+      read_file(std::string(MPOS_SOURCE_DIR) + "/board/config/mposd.example.yaml");
+  ASSERT_NE(example.find("/run/mpos/mposd.sock"), std::string::npos);
   const DaemonConfig c =
-      load_daemon_config(std::string(MPOS_SOURCE_DIR) + "/board/config/mposd.example.yaml");
+      load(replace_all(example, "/run/mpos/mposd.sock", (dir_ / "mposd.sock").string()));
   EXPECT_EQ(c.robot.cycle_ms, 12);
   EXPECT_EQ(c.robot.mode, CorrectionMode::kRelative);
   EXPECT_EQ(c.robot.dofs.size(), 3U);
@@ -88,11 +102,22 @@ TEST_F(DaemonConfigTest, TheShippedExampleLoadsWithItsValues) {
   EXPECT_EQ(c.rt.rsi.priority, 90);
 }
 
-TEST_F(DaemonConfigTest, AnEmptyMapTakesTheDefaults) {
-  const DaemonConfig c = load_daemon_config(write("{}\n"));
+TEST_F(DaemonConfigTest, LeftOutKeysTakeTheDefaults) {
+  const DaemonConfig c = load(control());
   EXPECT_EQ(c.robot.listen_port, 49152);
   EXPECT_DOUBLE_EQ(c.controller.kp, 0.2);
   EXPECT_TRUE(c.signals.empty());
+}
+
+// The default socket is /run/mpos/mposd.sock; where /run/mpos does not exist start-up cannot bind
+// it, and the check says so.
+TEST_F(DaemonConfigTest, AnEmptyMapNeedsTheDefaultSocketDirectory) {
+  std::error_code ec;
+  if (fs::is_directory("/run/mpos", ec)) {
+    EXPECT_EQ(load("{}\n").control.socket, "/run/mpos/mposd.sock");
+  } else {
+    expect_error("{}\n", 1, "the default control.socket");
+  }
 }
 
 TEST_F(DaemonConfigTest, RejectsUnknownKeysWithTheirLine) {
@@ -118,7 +143,8 @@ TEST_F(DaemonConfigTest, RejectsInconsistentSignals) {
   expect_error(robot + "signals:\n  - {name: s1, source: rsi}\n", 4, "'signals[0].tag': missing");
   expect_error(robot + "signals:\n  - {name: s1, source: udp}\n", 4, "channel");
   expect_error(robot +
-                   "signals:\n  - {name: s1, source: rsi, tag: AK.A1}\n  - {name: s1, source: rsi, "
+                   "signals:\n  - {name: s1, source: rsi, tag: AK.A1}\n  - "
+                   "{name: s1, source: rsi, "
                    "tag: AK.A1}\n",
                5, "defined twice");
   expect_error(robot + "signals:\n  - {name: s1, source: rsi, tag: AK.A1, min: 5, max: 1}\n", 4,
@@ -139,7 +165,8 @@ TEST_F(DaemonConfigTest, ChecksTheTrainingAndPositioningKeys) {
   expect_error("controller:\n  kind: pid\n", 2, "kind");
   expect_error("positioning:\n  tolerance_mm: -1\n", 2, "tolerance_mm");
   const DaemonConfig c = load(
-      "robot:\n  input_tags: [In.i1]\n  request_tag: In.i1\npositioning:\n  hold_ms: "
+      "robot:\n  input_tags: [In.i1]\n  request_tag: In.i1\npositioning:\n  "
+      "hold_ms: "
       "200\ntraining:\n  dofs: [Y]\n  directory: /tmp/x\ncontroller:\n  kind: "
       "proportional\n" +
       control());
@@ -150,8 +177,8 @@ TEST_F(DaemonConfigTest, ChecksTheTrainingAndPositioningKeys) {
   EXPECT_EQ(c.controller.kind, ControllerKind::kProportional);
 }
 
-// yaml-cpp keeps the first of two equal keys; the second (here a limit of 1 km) was never read
-// nor checked.
+// yaml-cpp keeps the first of two equal keys; the second (here a limit of 1 km) was never read nor
+// checked.
 TEST_F(DaemonConfigTest, RejectsADuplicateKeyNamingBothPlaces) {
   const std::string what = expect_error("limits:\n  max_offset_mm: 10\n  max_offset_mm: 1e9\n", 3,
                                         "duplicate key 'limits.max_offset_mm'", 3);
@@ -161,8 +188,10 @@ TEST_F(DaemonConfigTest, RejectsADuplicateKeyNamingBothPlaces) {
                "duplicate key 'robot'", 1);
   expect_error("signals:\n  - {name: s1, source: udp, channel: 0, channel: 5}\n", 2,
                "duplicate key 'signals[0].channel'", 41);
-  expect_error("rt:\n  threads:\n    rsi: {priority: 90}\n    compute: {}\n    rsi: {}\n", 5,
-               "duplicate key 'rt.threads.rsi'", 5);
+  expect_error(
+      "rt:\n  threads:\n    rsi: {priority: 90}\n    compute: {}\n    "
+      "rsi: {}\n",
+      5, "duplicate key 'rt.threads.rsi'", 5);
   // Equal as text, however quoted: MapReader looks keys up by their text.
   expect_error("limits:\n  max_step_mm: 0.1\n  \"max_step_mm\": 5\n", 3, "duplicate key");
 }
@@ -229,7 +258,8 @@ TEST_F(DaemonConfigTest, ChecksLongListsForDuplicatesInLinearTime) {
   const std::string what =
       expect_error("robot:\n  input_tags: [" + tags + ", t7]\n", 2, "'t7' is listed twice");
   EXPECT_NE(what.find(".yaml:2:44)"), std::string::npos) << what;  // first at: the first t7
-  std::cout << "a configuration of 200 000 tags checked in "
+  expect_error("robot:\n  input_tags: [" + tags + "]\n", 2, "200000 tags; RSI carries at most 32");
+  std::cout << "two configurations of 200 000 tags checked in "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
             << " s\n";
   expect_error("training:\n  dofs: [X, Y, X]\n", 2, "'X' is listed twice");
@@ -240,6 +270,161 @@ TEST_F(DaemonConfigTest, ChecksLongListsForDuplicatesInLinearTime) {
         (i == 0 ? "{name: s" : ", {name: s") + std::to_string(i) + ", source: udp, channel: 0}";
   }
   expect_error("signals: [" + signals + "]\n", 1, "100000 signals; at most 64");
+}
+
+TEST_F(DaemonConfigTest, RejectsAddressesTheSocketsDoNotTake) {
+  expect_error("robot:\n  listen_address: 300.1.1.1\n", 2,
+               "'robot.listen_address': '300.1.1.1' is not an IPv4 address", 19);
+  expect_error("robot:\n  robot_address: localhost\n", 2,
+               "'robot.robot_address': 'localhost' is not an IPv4");
+  expect_error("udp_stream:\n  listen_address: \"::1\"\n", 2,
+               "'udp_stream.listen_address': '::1' is not an IPv4");
+  const DaemonConfig c =
+      load("robot: {listen_address: 127.0.0.1, robot_address: 10.0.0.2}\n" + control());
+  EXPECT_EQ(c.robot.robot_address, "10.0.0.2");
+}
+
+TEST_F(DaemonConfigTest, RejectsInputTagsTheRsiLinkRefuses) {
+  std::string tags;
+  for (int i = 0; i < 32; ++i) {
+    tags += (i == 0 ? "t" : ", t") + std::to_string(i);
+  }
+  EXPECT_EQ(load("robot:\n  input_tags: [" + tags + "]\n" + control()).robot.input_tags.size(),
+            32U);
+  expect_error("robot:\n  input_tags: [" + tags + ", t32]\n", 2, "33 tags; RSI carries at most 32");
+  expect_error("robot:\n  input_tags: [AK.A1, 1x]\n", 2, "'robot.input_tags': RSI tag \"1x\"", 23);
+  expect_error("robot:\n  input_tags:\n    - DiL\n    - DiL.x\n", 4, "both as a text element");
+  expect_error("robot:\n  input_tags: [A.b.c]\n", 2, "more than one '.'");
+  expect_error("robot:\n  input_tags: [" + std::string(32, 'a') + "]\n", 2, "longer than 31");
+}
+
+TEST_F(DaemonConfigTest, RejectsASensorTypeTheReplyCannotCarry) {
+  for (const std::string& bad :
+       std::vector<std::string>{"'a\"b'", "\"a<b\"", "\"a>b\"", "\"a&b\"", "\"a'b\"", "\"é\"",
+                                "\"\"", "\"a\\tb\"", std::string(32, 'x')}) {
+    expect_error("robot:\n  sensor_type: " + bad + "\n", 2, "'robot.sensor_type': RSI sensor Type",
+                 16);
+  }
+  EXPECT_EQ(
+      load("robot:\n  sensor_type: " + std::string(31, 'x') + "\n" + control()).robot.sensor_type,
+      std::string(31, 'x'));
+  // 5 MB: refused, and the message stays short.
+  const std::string what =
+      expect_error("robot:\n  sensor_type: " + std::string(5'000'000, 'x') + "\n", 2,
+                   "longer than 31 characters");
+  EXPECT_LT(what.size(), 1000U);
+}
+
+TEST_F(DaemonConfigTest, RejectsOutputTagsTheReplyCannotCarry) {
+  expect_error("robot:\n  status_tag: DiO\n  done_tag: DiO\n", 3,
+               "'robot.done_tag': RSI tag \"DiO\": listed twice");
+  expect_error("robot:\n  status_tag: RKorr.X\n", 2,
+               "'robot.status_tag': RSI output tag \"RKorr\": that element is "
+               "written by mpos itself");
+  expect_error("robot:\n  fault_tag: IPOC\n", 2, "'robot.fault_tag'");
+  expect_error("robot:\n  done_tag: Out.9\n", 2, "'robot.done_tag': RSI tag \"Out.9\"");
+  expect_error("robot:\n  status_tag: Out\n  fault_tag: Out.o2\n", 3, "both as a text element");
+}
+
+TEST_F(DaemonConfigTest, RejectsUdpChannelsBeyondTheDatagram) {
+  expect_error("signals:\n  - {name: s1, source: udp, channel: 64}\n", 2, "64 is outside [0, 63]");
+  EXPECT_EQ(
+      load("signals:\n  - {name: s1, source: udp, channel: 63}\n" + control()).signals[0].channel,
+      63);
+}
+
+TEST_F(DaemonConfigTest, RejectsTheUdpStreamOnTheRobotsPort) {
+  const std::string udp = "signals:\n  - {name: s1, source: udp, channel: 0}\n";
+  expect_error(udp + "udp_stream: {port: 49152}\n", 3, "is robot.listen_port too");
+  expect_error(udp +
+                   "robot: {listen_address: 127.0.0.1, listen_port: "
+                   "49300}\nudp_stream: {port: 49300}\n",
+               4, "is robot.listen_port too");
+  // Different addresses of the host may share a port.
+  load(udp +
+       "robot: {listen_address: 127.0.0.2, listen_port: 49300}\nudp_stream: "
+       "{port: 49300}\n" +
+       control());
+}
+
+TEST_F(DaemonConfigTest, RejectsAModelThatDoesNotLoadOrFit) {
+  const std::string signals =
+      "signals:\n  - {name: s1, source: udp, channel: "
+      "0}\n  - {name: s2, source: udp, channel: "
+      "1}\n  - {name: s3, source: udp, channel: 2}\n";
+  const std::string s4 = "  - {name: s4, source: udp, channel: 3}\n";
+  // A model as a training or `mpos solve` writes it, from the shipped example trace.
+  const fs::path trace = dir_ / "xyz.trace.csv";
+  fs::copy_file(std::string(MPOS_SOURCE_DIR) + "/training/examples/xyz.trace.csv", trace);
+  const auto model_of = [&](const fs::path& from, const std::string& name) {
+    ModelProvenance p;
+    p.source_trace = from.string();
+    p.trace_digest = file_digest(from);
+    p.created = "2026-01-01T00:00:00Z";
+    write_model(dir_ / name, solve(read_trace(from)), p);
+    return (dir_ / name).string();
+  };
+  const std::string model = model_of(trace, "model.json");
+  EXPECT_EQ(load(signals + s4 + "model: " + model + "\n" + control()).model, model);
+
+  expect_error(
+      signals + s4 + "model: " + (dir_ / "missing.json").string() + "\n" + control(), 6,
+      "'model': the model does not load: " + (dir_ / "missing.json").string() + ": cannot open");
+  std::ofstream(dir_ / "broken.json") << "{\"format\": ";
+  expect_error(signals + s4 + "model: " + (dir_ / "broken.json").string() + "\n" + control(), 6,
+               "not valid JSON");
+  expect_error(signals + "model: " + model + "\n" + control(), 5,
+               "'model': the model does not fit this configuration: the model "
+               "uses signal 's4'");
+  expect_error(signals + s4 + "robot: {dofs: [X, Y]}\ntraining: {dofs: [X, Y]}\nmodel: " + model +
+                   "\n" + control(),
+               8, "the model controls Z, which robot.dofs does not drive");
+  // Start-up reads the model's trace for the drop models: a broken one stops it.
+  const fs::path broken = dir_ / "broken.trace.csv";
+  fs::copy_file(trace, broken);
+  std::ofstream(broken, std::ios::app) << "not,a,row\n";
+  const std::string on_broken = model_of(trace, "on_broken.json");
+  std::string text = read_file(on_broken);
+  text = replace_all(text, trace.string(), broken.string());
+  text = replace_all(text, file_digest(trace), file_digest(broken));
+  std::ofstream(on_broken, std::ios::trunc) << text;
+  expect_error(signals + s4 + "model: " + on_broken + "\n" + control(), 6,
+               "'model': the model does not load: " + broken.string() + ":");
+}
+
+TEST_F(DaemonConfigTest, RejectsAReplayTraceThatDoesNotLoad) {
+  const std::string example = std::string(MPOS_SOURCE_DIR) + "/training/examples/xyz.trace.csv";
+  EXPECT_EQ(load("replay: {trace: " + example + "}\nsignals:\n  - {name: s2, source: replay}\n" +
+                 control())
+                .signals[0]
+                .column,
+            "s2");
+  expect_error(
+      "replay: {trace: /nonexistent.csv}\nsignals:\n  - {name: s2, source: "
+      "replay}\n",
+      1, "'replay.trace': the trace does not load: /nonexistent.csv: cannot open");
+  expect_error("replay: {trace: " + example +
+                   "}\nsignals:\n  - {name: s1, source: replay}\n  - {name: x, "
+                   "source: replay, "
+                   "column: s9}\n",
+               4, "'signals[1].column': the replay trace " + example + " has no signal 's9'");
+}
+
+TEST_F(DaemonConfigTest, RejectsAControlSocketStartUpCannotCreate) {
+  expect_error("control:\n  socket: /tmp/" + std::string(120, 'x') + "\n", 2,
+               "'control.socket': control socket path '/tmp/xxx", 11);
+  expect_error("control:\n  socket: " + (dir_ / "missing" / "s.sock").string() + "\n", 2,
+               "directory " + (dir_ / "missing").string() + ": No such file or directory");
+  std::ofstream(dir_ / "file") << "x";
+  expect_error("control:\n  socket: " + (dir_ / "file" / "s.sock").string() + "\n", 2,
+               (dir_ / "file").string() + " is not a directory");
+  expect_error("control:\n  socket: " + (dir_ / "file").string() + "\n", 2,
+               (dir_ / "file").string() + " holds a regular file, not a socket");
+  expect_error("control:\n  socket: " + dir_.string() + "\n", 2, "holds a directory, not a socket");
+  fs::create_symlink(dir_ / "gone", dir_ / "link");
+  expect_error("control:\n  socket: " + (dir_ / "link").string() + "\n", 2,
+               "holds a symbolic link");
+  EXPECT_TRUE(fs::exists(dir_ / "file"));
 }
 
 TEST_F(DaemonConfigTest, ReportsSyntaxErrorsAndMissingFiles) {
