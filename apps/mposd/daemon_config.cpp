@@ -184,14 +184,15 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
     return;
   }
   const MapReader r(top.child("robot"), top.file(), "robot",
-                    {"listen_address", "listen_port", "robot_address", "cycle_ms", "sensor_type",
-                     "correction_mode", "silence_cycles", "dofs", "input_tags", "status_tag",
-                     "done_tag", "fault_tag", "request_tag"});
+                    {"listen_address", "listen_port", "robot_address", "robot_port", "cycle_ms",
+                     "sensor_type", "correction_mode", "silence_cycles", "dofs", "input_tags",
+                     "status_tag", "done_tag", "fault_tag", "request_tag", "holdon"});
   r.optional("listen_address", robot.listen_address);
   check_ipv4(r, "listen_address", robot.listen_address);
   r.optional("listen_port", robot.listen_port, 1, 65535);
   r.optional("robot_address", robot.robot_address);
   check_ipv4(r, "robot_address", robot.robot_address);
+  r.optional("robot_port", robot.robot_port, 0, 65535);
   r.optional("cycle_ms", robot.cycle_ms, 1, 100);
   if (robot.cycle_ms != 4 && robot.cycle_ms != 12) {
     r.fail_key("cycle_ms", "RSI runs at 4 ms (KRC4 IPO_FAST) or 12 ms (KRC2, IPO)");
@@ -216,6 +217,7 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
                                               robot.request_tag) == robot.input_tags.end()) {
     r.fail_key("request_tag", shown(robot.request_tag) + " is not one of robot.input_tags");
   }
+  r.optional("holdon", robot.holdon);
 }
 
 std::vector<Dof> read_dof_list(const MapReader& r, const char* key) {

@@ -32,8 +32,11 @@ struct RobotConfig {
   std::string listen_address = "0.0.0.0";
   int listen_port = 49152;
   std::string robot_address = "127.0.0.1";  // only packets from this address are answered
-  int cycle_ms = 12;                        // 4 (KRC4 IPO_FAST) or 12 (KRC2 / IPO)
-  std::string sensor_type = "ImFree";       // <Sen Type="…">, as in the robot's RSI config
+  // The controller's UDP source port; 0 learns it from the first packets of each RSI session.
+  // Any other port on the robot's address is foreign.
+  int robot_port = 0;
+  int cycle_ms = 12;                   // 4 (KRC4 IPO_FAST) or 12 (KRC2 / IPO)
+  std::string sensor_type = "ImFree";  // <Sen Type="…">, as in the robot's RSI config
   CorrectionMode mode = CorrectionMode::kRelative;
   int silence_cycles = 10;  // the robot is gone after this many cycles without a packet
   std::vector<Dof> dofs{Dof::X, Dof::Y, Dof::Z};  // RKorr components mposd drives
@@ -42,6 +45,9 @@ struct RobotConfig {
   std::string done_tag;
   std::string fault_tag;
   std::string request_tag;  // input tag: the robot program's request flag; empty: none
+  // Must match HOLDON of the RKorr RECEIVE element in the robot's RSI Ethernet config: what the
+  // controller does with a late answer (false: resets the value; true: repeats the last one).
+  bool holdon = false;
 };
 
 enum class SourceKind { kRsiTag, kUdpStream, kReplay };

@@ -16,6 +16,9 @@ robot:
   listen_address: 0.0.0.0   # where mposd receives the controller's <Rob> packets (default 0.0.0.0)
   listen_port: 49152        # UDP port, as in the robot's RSI Ethernet config (default 49152)
   robot_address: 127.0.0.1  # only datagrams from this address are answered (default 127.0.0.1)
+  robot_port: 0             # the controller's UDP source port, 0..65535; 0 learns it from the first
+                            # packets of each RSI session; any other port on the robot's address is
+                            # foreign (default 0)
   cycle_ms: 12              # 12 (KRC2, IPO) or 4 (KRC4, IPO_FAST) (default 12)
   sensor_type: ImFree       # the <Sen Type="…"> the controller expects (its SENTYPE): 1..31 printable
                             # ASCII characters, none of " ' < > & (default ImFree)
@@ -29,6 +32,9 @@ robot:
   fault_tag: Out.o2
   request_tag: In.i1        # input tag: the robot program's request flag; rising edge = position,
                             # falling edge = stop and hand back (default: none)
+  holdon: false             # must match HOLDON of the RKorr RECEIVE element in the robot's RSI
+                            # Ethernet config: what the controller does with a late answer; false
+                            # resets the value, true repeats the last one (default false)
 
 acquisition_hz: 250         # signal acquisition rate, Hz (default 250)
 

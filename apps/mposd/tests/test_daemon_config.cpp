@@ -100,11 +100,15 @@ TEST_F(DaemonConfigTest, TheShippedExampleLoadsWithItsValues) {
   EXPECT_EQ(c.control.mode, 0660);
   EXPECT_EQ(c.robot.done_tag, "Out.o1");
   EXPECT_EQ(c.rt.rsi.priority, 90);
+  EXPECT_EQ(c.robot.robot_port, 0);
+  EXPECT_FALSE(c.robot.holdon);
 }
 
 TEST_F(DaemonConfigTest, LeftOutKeysTakeTheDefaults) {
   const DaemonConfig c = load(control());
   EXPECT_EQ(c.robot.listen_port, 49152);
+  EXPECT_EQ(c.robot.robot_port, 0);
+  EXPECT_FALSE(c.robot.holdon);
   EXPECT_DOUBLE_EQ(c.controller.kp, 0.2);
   EXPECT_TRUE(c.signals.empty());
 }
@@ -425,6 +429,19 @@ TEST_F(DaemonConfigTest, RejectsAControlSocketStartUpCannotCreate) {
   expect_error("control:\n  socket: " + (dir_ / "link").string() + "\n", 2,
                "holds a symbolic link");
   EXPECT_TRUE(fs::exists(dir_ / "file"));
+}
+
+TEST_F(DaemonConfigTest, ReadsTheRobotPortAndHoldon) {
+  const DaemonConfig c = load("robot:\n  robot_port: 49153\n  holdon: true\n" + control());
+  EXPECT_EQ(c.robot.robot_port, 49153);
+  EXPECT_TRUE(c.robot.holdon);
+  EXPECT_EQ(load("robot: {robot_port: 65535, holdon: false}\n" + control()).robot.robot_port,
+            65535);
+  expect_error("robot:\n  robot_port: 65536\n", 2,
+               "'robot.robot_port': 65536 is outside [0, 65535]");
+  expect_error("robot:\n  robot_port: -1\n", 2, "outside [0, 65535]");
+  expect_error("robot:\n  robot_port: any\n", 2, "expected a whole number");
+  expect_error("robot:\n  holdon: sometimes\n", 2, "'robot.holdon': expected true or false");
 }
 
 TEST_F(DaemonConfigTest, ReportsSyntaxErrorsAndMissingFiles) {
