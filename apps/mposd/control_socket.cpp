@@ -6,7 +6,9 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -61,6 +63,12 @@ void write_all(int fd, const std::string& text) {
     }
     done += static_cast<std::size_t>(n);
   }
+}
+
+std::int64_t steady_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 const char* kind_of(mode_t mode) {
@@ -127,7 +135,8 @@ void check_socket_path(const std::string& path) {
   }
 }
 
-ControlSocket::ControlSocket(std::string path, int mode) : path_(std::move(path)) {
+ControlSocket::ControlSocket(std::string path, int mode, ControlLimits limits)
+    : path_(std::move(path)), limits_(limits) {
   check_socket_path(path_);
   const sockaddr_un addr = address_of(path_);
   struct stat st {};
@@ -141,7 +150,7 @@ ControlSocket::ControlSocket(std::string path, int mode) : path_(std::move(path)
       fail("cannot remove the stale control socket", path_);
     }
   }
-  fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
   if (fd_ < 0) {
     fail("cannot create the control socket", path_);
   }
@@ -152,7 +161,7 @@ ControlSocket::ControlSocket(std::string path, int mode) : path_(std::move(path)
     errno = err;
     fail("cannot bind the control socket", path_);
   }
-  if (::chmod(path_.c_str(), static_cast<mode_t>(mode)) != 0 || ::listen(fd_, 8) != 0) {
+  if (::chmod(path_.c_str(), static_cast<mode_t>(mode)) != 0 || ::listen(fd_, 16) != 0) {
     const int err = errno;
     ::close(fd_);
     fd_ = -1;
@@ -163,32 +172,165 @@ ControlSocket::ControlSocket(std::string path, int mode) : path_(std::move(path)
 }
 
 ControlSocket::~ControlSocket() {
+  for (const Client& c : clients_) {
+    ::close(c.fd);
+  }
   if (fd_ >= 0) {
     ::close(fd_);
     ::unlink(path_.c_str());
   }
 }
 
-bool ControlSocket::serve_one(int timeout_ms, const Handler& handle) {
-  pollfd p{fd_, POLLIN, 0};
-  if (::poll(&p, 1, timeout_ms) <= 0) {
-    return false;
+std::size_t ControlSocket::serve(int timeout_ms, const Handler& handle) {
+  std::int64_t now = steady_ms();
+  std::int64_t wait = std::max(timeout_ms, 0);
+  poll_.clear();
+  poll_.push_back(pollfd{fd_, POLLIN, 0});
+  for (const Client& c : clients_) {
+    wait = std::min(wait, std::max<std::int64_t>(c.deadline_ms - now, 0));
+    poll_.push_back(pollfd{c.fd, static_cast<short>(c.replying ? POLLOUT : POLLIN), 0});
   }
-  const int client = ::accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC);
-  if (client < 0) {
-    return false;
+  const int ready = ::poll(poll_.data(), poll_.size(), static_cast<int>(wait));
+  now = steady_ms();
+  std::size_t answered = 0;
+  if (ready > 0) {
+    // poll_[i + 1] is clients_[i]: new clients are only appended after this pass.
+    for (std::size_t i = 0; i < clients_.size(); ++i) {
+      if (poll_[i + 1].revents == 0) {
+        continue;
+      }
+      Client& c = clients_[i];
+      if (c.replying) {
+        write_reply(c);
+      } else if (read_request(c, handle, now)) {
+        ++answered;
+      }
+    }
+    close_done();
+    if ((poll_[0].revents & POLLIN) != 0) {
+      accept_clients(now);
+    }
   }
-  std::string line = read_text(client, 1000, true);
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) {
-    line.pop_back();
+  for (Client& c : clients_) {
+    if (now >= c.deadline_ms) {
+      c.done = true;
+      ++stats_.timed_out;
+    }
   }
-  std::string reply = handle(line);
+  close_done();
+  return answered;
+}
+
+void ControlSocket::accept_clients(std::int64_t now_ms) {
+  // A bounded number per call, so a flood of connections cannot keep the caller here.
+  for (std::size_t k = 0; k < 4 * limits_.max_clients; ++k) {
+    const int client = ::accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
+    if (client < 0) {
+      if (errno == EINTR || errno == ECONNABORTED) {
+        continue;
+      }
+      return;  // EAGAIN: nobody else waiting (or out of descriptors: try again next time)
+    }
+    if (clients_.size() >= limits_.max_clients) {
+      static constexpr char kBusy[] = "error: mposd is busy with other clients, try again\n";
+      (void)::send(client, kBusy, sizeof kBusy - 1, MSG_DONTWAIT | MSG_NOSIGNAL);
+      ::close(client);
+      ++stats_.refused;
+      continue;
+    }
+    Client c;
+    c.fd = client;
+    c.deadline_ms = now_ms + limits_.deadline_ms;
+    clients_.push_back(std::move(c));
+  }
+}
+
+bool ControlSocket::read_request(Client& c, const Handler& handle, std::int64_t now_ms) {
+  char buf[4096];
+  while (true) {
+    const ssize_t n = ::recv(c.fd, buf, sizeof buf, MSG_DONTWAIT);
+    if (n < 0) {
+      if (errno == EINTR) {
+        continue;
+      }
+      c.done = errno != EAGAIN && errno != EWOULDBLOCK;  // else: wait for more
+      return false;
+    }
+    if (n == 0) {
+      // The client finished without a newline: what it sent is the request (nothing: no reply).
+      if (c.in.empty()) {
+        c.done = true;
+        return false;
+      }
+      answer(c, c.in, handle, now_ms);
+      return true;
+    }
+    const std::size_t before = c.in.size();
+    c.in.append(buf, static_cast<std::size_t>(n));
+    const std::size_t nl = c.in.find('\n', before);
+    if (nl != std::string::npos && nl <= limits_.max_request_bytes) {
+      std::string line = c.in.substr(0, nl);
+      if (!line.empty() && line.back() == '\r') {
+        line.pop_back();
+      }
+      answer(c, line, handle, now_ms);
+      return true;
+    }
+    if (c.in.size() > limits_.max_request_bytes) {
+      // Told why, as far as it takes it without waiting, and dropped.
+      const std::string why = "error: request line longer than " +
+                              std::to_string(limits_.max_request_bytes) + " bytes\n";
+      (void)::send(c.fd, why.data(), why.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+      c.done = true;
+      ++stats_.oversized;
+      return false;
+    }
+  }
+}
+
+void ControlSocket::answer(Client& c, const std::string& line, const Handler& handle,
+                           std::int64_t now_ms) {
+  std::string reply;
+  try {
+    reply = handle(line);
+  } catch (const std::exception& e) {
+    reply = std::string("error: ") + e.what();
+  }
   if (reply.empty() || reply.back() != '\n') {
     reply += '\n';
   }
-  write_all(client, reply);
-  ::close(client);
-  return true;
+  ++stats_.answered;
+  c.in.clear();
+  c.out = std::move(reply);
+  c.sent = 0;
+  c.replying = true;
+  c.deadline_ms = now_ms + limits_.deadline_ms;
+  write_reply(c);
+}
+
+void ControlSocket::write_reply(Client& c) {
+  while (c.sent < c.out.size()) {
+    const ssize_t n =
+        ::send(c.fd, c.out.data() + c.sent, c.out.size() - c.sent, MSG_DONTWAIT | MSG_NOSIGNAL);
+    if (n < 0) {
+      if (errno == EINTR) {
+        continue;
+      }
+      c.done = errno != EAGAIN && errno != EWOULDBLOCK;  // else: wait until it reads
+      return;
+    }
+    c.sent += static_cast<std::size_t>(n);
+  }
+  c.done = true;  // all sent: closing ends the reply
+}
+
+void ControlSocket::close_done() {
+  std::erase_if(clients_, [](const Client& c) {
+    if (c.done) {
+      ::close(c.fd);
+    }
+    return c.done;
+  });
 }
 
 std::string control_request(const std::string& path, const std::string& request, int timeout_ms) {

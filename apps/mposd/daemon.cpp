@@ -381,7 +381,8 @@ int Daemon::run(const std::atomic<bool>& stop) {
             << control_->path() << "\n";
   while (!stop.load() && !shutdown_requested_) {
     // A short wait: the loop also collects the training trace and answers a lost signal mask.
-    control_->serve_one(10, [this](const std::string& r) { return handle(r); });
+    // serve() never blocks on a client (each has a deadline), so this work stays on time.
+    control_->serve(10, [this](const std::string& r) { return handle(r); });
     log_events();
     poll_training();
     poll_signal_mask();

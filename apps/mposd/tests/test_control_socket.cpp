@@ -1,4 +1,5 @@
-// The control socket over real Unix sockets: what it replaces at its path.
+// The control socket over real Unix sockets: what it replaces at its path, and that no client,
+// however slow, holds up another one or the main loop that serves them.
 
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -102,7 +103,7 @@ class ControlSocketTest : public ::testing::Test {
       if (Clock::now() > give_up) {
         return false;
       }
-      socket.serve_one(10, handler);
+      socket.serve(10, handler);
     }
     return true;
   }
@@ -127,6 +128,12 @@ class ControlSocketTest : public ::testing::Test {
   fs::path dir_;
   std::string path_;
 };
+
+ControlLimits patient() {
+  ControlLimits l;
+  l.deadline_ms = 600000;  // no client is dropped for being slow while the test looks
+  return l;
+}
 
 TEST_F(ControlSocketTest, AnswersTheCliClient) {
   ControlSocket socket(path_, 0660);
@@ -212,6 +219,131 @@ TEST_F(ControlSocketTest, NamesAPathThatCannotBeBound) {
               std::string::npos)
         << e.what();
   }
+}
+
+// The old loop read a client's request with a blocking wait: one silent client held up every
+// other client and the main loop's work.
+TEST_F(ControlSocketTest, ASilentClientDoesNotHoldUpAnother) {
+  ControlSocket socket(path_, 0600, patient());
+  const RawClient silent(path_);
+  ASSERT_TRUE(serve_until(socket, echo, [&] { return socket.clients() == 1; }));
+  // The main loop's calls keep returning while the silent client is in flight.
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(socket.serve(10, echo), 0U);
+  }
+  EXPECT_EQ(request(socket, echo, path_, "ping"), "pong\n");
+  EXPECT_EQ(request(socket, echo, path_, "ping"), "pong\n");
+  // The silent one is still waited for, untouched.
+  EXPECT_FALSE(silent.heard_from_server());
+  EXPECT_EQ(socket.clients(), 1U);
+  // Once it speaks, it is answered.
+  ASSERT_TRUE(silent.send_text("ping\n"));
+  std::string reply;
+  auto read = std::async(std::launch::async, [&] { return silent.read_to_end(); });
+  ASSERT_TRUE(serve_until(socket, echo, [&] {
+    return read.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+  }));
+  EXPECT_EQ(read.get(), "pong\n");
+}
+
+TEST_F(ControlSocketTest, SeveralClientsAreInFlightAtOnce) {
+  ControlSocket socket(path_, 0600, patient());
+  const RawClient a(path_);
+  const RawClient b(path_);
+  const RawClient c(path_);
+  ASSERT_TRUE(serve_until(socket, echo, [&] { return socket.clients() == 3; }));
+  // Each sends half a line; they finish in the reverse order.
+  for (const RawClient* x : {&a, &b, &c}) {
+    ASSERT_TRUE(x->send_text("pi"));
+  }
+  socket.serve(10, echo);
+  for (const RawClient* x : {&c, &b, &a}) {
+    ASSERT_TRUE(x->send_text("ng\n"));
+    ASSERT_TRUE(serve_until(socket, echo, [&] { return x->heard_from_server(); }));
+    EXPECT_EQ(x->read_to_end(), "pong\n");
+  }
+  EXPECT_EQ(socket.stats().answered, 3U);
+}
+
+// The old loop wrote the reply with blocking writes: a client that never read a reply larger
+// than the socket buffer stopped the main loop for good.
+TEST_F(ControlSocketTest, AClientThatNeverReadsDoesNotHoldUpAnother) {
+  const std::string big(8 << 20, 'j');
+  const ControlSocket::Handler handler = [&](const std::string& line) {
+    return line == "big" ? big : echo(line);
+  };
+  ControlSocket socket(path_, 0600, patient());
+  const RawClient lazy(path_);
+  ASSERT_TRUE(lazy.send_text("big\n"));
+  ASSERT_TRUE(serve_until(socket, handler, [&] { return socket.stats().answered == 1; }));
+  EXPECT_EQ(request(socket, handler, path_, "ping"), "pong\n");
+  EXPECT_EQ(socket.clients(), 1U);  // the lazy one, its reply still pending
+}
+
+TEST_F(ControlSocketTest, ClientsAreDroppedAtTheirDeadline) {
+  const std::string big(8 << 20, 'j');
+  const ControlSocket::Handler handler = [&](const std::string& line) {
+    return line == "big" ? big : echo(line);
+  };
+  ControlLimits limits;
+  limits.deadline_ms = 200;
+  ControlSocket socket(path_, 0600, limits);
+  const RawClient silent(path_);
+  const RawClient lazy(path_);
+  ASSERT_TRUE(lazy.send_text("big\n"));
+  ASSERT_TRUE(serve_until(socket, handler, [&] { return socket.stats().timed_out == 2; }));
+  EXPECT_EQ(socket.clients(), 0U);
+  EXPECT_EQ(silent.read_to_end(), "");               // closed without a word
+  EXPECT_LT(lazy.read_to_end().size(), big.size());  // cut off
+  EXPECT_EQ(request(socket, handler, path_, "ping"), "pong\n");
+}
+
+// The old loop read up to 64 KiB without a newline and handed all of it to the handler.
+TEST_F(ControlSocketTest, AnOversizedRequestLineDropsTheClient) {
+  std::size_t calls = 0;
+  const ControlSocket::Handler handler = [&](const std::string& line) {
+    ++calls;
+    return echo(line);
+  };
+  ControlSocket socket(path_, 0600, patient());
+  const RawClient flood(path_);
+  auto sent =
+      std::async(std::launch::async, [&] { return flood.send_text(std::string(1 << 20, 'x')); });
+  ASSERT_TRUE(serve_until(socket, handler, [&] { return socket.stats().oversized == 1; }));
+  EXPECT_FALSE(sent.get());  // the server stopped taking it
+  const std::string reply = flood.read_to_end();
+  EXPECT_TRUE(reply.empty() || reply == "error: request line longer than 4096 bytes\n") << reply;
+  EXPECT_EQ(calls, 0U);
+  EXPECT_EQ(socket.clients(), 0U);
+  // A line of exactly the limit is still a request.
+  EXPECT_EQ(request(socket, handler, path_, std::string(4096, 'y')),
+            "error: unknown request '" + std::string(4096, 'y') + "'\n");
+  EXPECT_EQ(calls, 1U);
+}
+
+TEST_F(ControlSocketTest, ClientsBeyondTheLimitAreTurnedAway) {
+  ControlLimits limits = patient();
+  limits.max_clients = 2;
+  ControlSocket socket(path_, 0600, limits);
+  const RawClient a(path_);
+  const RawClient b(path_);
+  ASSERT_TRUE(serve_until(socket, echo, [&] { return socket.clients() == 2; }));
+  const RawClient c(path_);
+  ASSERT_TRUE(serve_until(socket, echo, [&] { return socket.stats().refused == 1; }));
+  EXPECT_EQ(c.read_to_end(), "error: mposd is busy with other clients, try again\n");
+  EXPECT_EQ(socket.clients(), 2U);
+  ASSERT_TRUE(a.send_text("ping\n"));
+  ASSERT_TRUE(serve_until(socket, echo, [&] { return socket.clients() == 1; }));
+  EXPECT_EQ(a.read_to_end(), "pong\n");
+  EXPECT_EQ(request(socket, echo, path_, "ping"), "pong\n");
+}
+
+TEST_F(ControlSocketTest, AHandlerErrorBecomesAnErrorReply) {
+  ControlSocket socket(path_, 0600);
+  const ControlSocket::Handler handler = [](const std::string&) -> std::string {
+    throw std::runtime_error("status not available");
+  };
+  EXPECT_EQ(request(socket, handler, path_, "status"), "error: status not available\n");
 }
 
 }  // namespace
