@@ -142,8 +142,13 @@ Daemon::Daemon(config::DaemonConfig cfg) : cfg_(std::move(cfg)) {
     acquisition_.add_source(rsi_tags_.get());
   }
   if (!udp_channels.empty()) {
+    std::vector<net::Endpoint> senders;
+    for (const config::UdpSender& s : cfg_.udp_stream.senders) {
+      senders.push_back(net::make_endpoint(s.address, s.port));
+    }
     udp_ = std::make_unique<udp::UdpSignalSource>(
-        net::make_endpoint(cfg_.udp_stream.listen_address, cfg_.udp_stream.port), udp_channels);
+        net::make_endpoint(cfg_.udp_stream.listen_address, cfg_.udp_stream.port), udp_channels,
+        senders);
     acquisition_.add_source(udp_.get());
   }
   if (!replay_channels.empty()) {
@@ -168,6 +173,18 @@ Daemon::~Daemon() {
   if (pipeline_) {
     pipeline_->stop();
   }
+}
+
+nlohmann::json Daemon::udp_stream_json() const {
+  if (!udp_) {
+    return nullptr;  // no signal uses the stream
+  }
+  const udp::StreamCounters& u = udp_->counters();
+  return {{"datagrams", u.datagrams.load()},
+          {"malformed", u.malformed.load()},
+          {"lost", u.lost.load()},
+          {"stale", u.stale.load()},
+          {"foreign", u.foreign.load()}};
 }
 
 std::string Daemon::status_json() {
@@ -240,7 +257,8 @@ std::string Daemon::status_json() {
                    {"telemetry_drops", telemetry_->drops(*pipeline_)},
                    {"telemetry_cycles", telemetry_->cycles_published()},
                    {"compute_overruns", pipeline_->compute_overruns()},
-                   {"acquisition_overruns", pipeline_->acquisition_overruns()}};
+                   {"acquisition_overruns", pipeline_->acquisition_overruns()},
+                   {"udp_stream", udp_stream_json()}};
   j["latency"] = {{"answer", latency_json(pipeline_->answer_latency())},
                   {"compute", latency_json(pipeline_->compute_latency())},
                   {"acquisition_jitter", latency_json(pipeline_->acquisition_jitter())}};
@@ -400,6 +418,12 @@ int Daemon::run(const std::atomic<bool>& stop) {
   std::cerr << "mposd: stopped after " << c.answers.load() << " answers (" << c.late.load()
             << " late, " << c.lost.load() << " lost, " << c.malformed.load() << " malformed, "
             << c.foreign.load() << " foreign)\n";
+  if (udp_) {
+    const udp::StreamCounters& u = udp_->counters();
+    std::cerr << "mposd: UDP stream: " << u.datagrams.load() << " datagrams (" << u.lost.load()
+              << " lost, " << u.stale.load() << " stale, " << u.malformed.load() << " malformed, "
+              << u.foreign.load() << " foreign)\n";
+  }
   return 0;
 }
 

@@ -1,5 +1,7 @@
 #include "daemon_config.hpp"
 
+#include <arpa/inet.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
@@ -18,6 +20,7 @@
 #include "mpos/rsi/tag_set.hpp"
 #include "mpos/training/trace.hpp"
 #include "mpos/udp/signal_datagram.hpp"
+#include "mpos/udp/udp_signal_source.hpp"
 #include "yaml_reader.hpp"
 
 namespace mpos::config {
@@ -403,6 +406,47 @@ void read_training(const MapReader& top, DaemonConfig& cfg) {
   }
 }
 
+// udp_stream.senders: "a.b.c.d" (any port of that address) or "a.b.c.d:port".
+std::vector<UdpSender> read_senders(const MapReader& r) {
+  std::vector<YAML::Node> items;
+  const std::vector<std::string> texts = read_string_list(r, "senders", &items);
+  if (texts.empty()) {
+    r.fail_key("senders", "at least one sender (leave the key out for the default, 127.0.0.1)");
+  }
+  if (texts.size() > udp::kMaxSenders) {
+    r.fail_key("senders", std::to_string(texts.size()) + " senders; at most " +
+                              std::to_string(udp::kMaxSenders));
+  }
+  std::vector<UdpSender> out;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    const std::string& text = texts[i];
+    const std::size_t colon = text.find(':');
+    UdpSender sender{text.substr(0, colon), 0};
+    if (colon != std::string::npos) {
+      const std::string port = text.substr(colon + 1);
+      const bool digits =
+          !port.empty() && port.size() <= 5 &&
+          std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; });
+      sender.port = digits ? std::stoi(port) : 0;
+      if (sender.port < 1 || sender.port > 65535) {
+        r.fail(items[i], "'" + r.path_of("senders") + "': " + shown(text) +
+                             ": the port must be 1..65535 (leave it out for any port)");
+      }
+    }
+    try {
+      net::make_endpoint(sender.address, sender.port);
+    } catch (const std::invalid_argument& e) {
+      r.fail(items[i], "'" + r.path_of("senders") + "': " + reason(e));
+    }
+    out.push_back(sender);
+  }
+  return out;
+}
+
+bool is_loopback(const std::string& address) {
+  return (ntohl(net::make_endpoint(address, 0).addr.sin_addr.s_addr) >> 24) == 127U;
+}
+
 void read_udp_stream(const MapReader& top, DaemonConfig& cfg) {
   UdpStreamConfig& u = cfg.udp_stream;
   const bool stream = std::any_of(cfg.signals.begin(), cfg.signals.end(),
@@ -423,10 +467,20 @@ void read_udp_stream(const MapReader& top, DaemonConfig& cfg) {
     }
     return;
   }
-  const MapReader r(top.child("udp_stream"), top.file(), "udp_stream", {"listen_address", "port"});
+  const MapReader r(top.child("udp_stream"), top.file(), "udp_stream",
+                    {"listen_address", "port", "senders"});
   r.optional("listen_address", u.listen_address);
   check_ipv4(r, "listen_address", u.listen_address);
   r.optional("port", u.port, 1, 65535);
+  if (r.has("senders")) {
+    u.senders = read_senders(r);
+  } else if (stream && !is_loopback(u.listen_address)) {
+    // The default takes local senders only; a stream open to the network names who may send.
+    r.fail_key("listen_address", u.listen_address +
+                                     " is not a loopback address: list the sensors in "
+                                     "udp_stream.senders (the default, 127.0.0.1, takes local "
+                                     "senders only)");
+  }
   if (shares_robot_port()) {
     r.fail_key("port", "port " + std::to_string(u.port) + " " + conflict);
   }

@@ -64,9 +64,18 @@ struct SignalConfig {
   double max_jump = std::numeric_limits<double>::infinity();  // per sample; larger is invalid
 };
 
+// A sender the UDP stream accepts datagrams from.
+struct UdpSender {
+  std::string address;  // dotted IPv4
+  int port = 0;         // 0: any port of that address
+};
+
 struct UdpStreamConfig {
   std::string listen_address = "127.0.0.1";
   int port = 49200;
+  // Datagrams from anyone else are dropped and counted (foreign). Must be given when
+  // listen_address is not a loopback address and a signal uses the stream.
+  std::vector<UdpSender> senders{{"127.0.0.1", 0}};
 };
 
 struct ReplayConfig {

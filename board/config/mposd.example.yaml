@@ -51,9 +51,13 @@ signals:                    # the signals, in order; at most 64
   - {name: s3, source: rsi, tag: AK.A3, min: 20.0, max: 150.0, timeout_ms: 50}
   - {name: s4, source: rsi, tag: AK.A4, min: 20.0, max: 150.0, timeout_ms: 50}
 
-udp_stream:                 # network sensors (see drivers/udp/README.md for the datagram)
+udp_stream:                 # network sensors (drivers/udp/include/mpos/udp/signal_datagram.hpp: the datagram)
   listen_address: 127.0.0.1 # (default 127.0.0.1)
   port: 49200               # (default 49200)
+  senders: [127.0.0.1]      # who may send: IPv4 addresses, "a.b.c.d:port" for one source port only;
+                            # at most 16. Datagrams from anyone else are dropped and counted (foreign,
+                            # in `mpos status` counters.udp_stream). Required when listen_address is
+                            # not a loopback address (default [127.0.0.1]: local senders only)
 
 # replay:                   # signals with source: replay read this trace (mpos-trace v1)
 #   trace: training/examples/xyz.trace.csv

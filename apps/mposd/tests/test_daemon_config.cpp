@@ -102,6 +102,8 @@ TEST_F(DaemonConfigTest, TheShippedExampleLoadsWithItsValues) {
   EXPECT_EQ(c.rt.rsi.priority, 90);
   EXPECT_EQ(c.robot.robot_port, 0);
   EXPECT_FALSE(c.robot.holdon);
+  ASSERT_EQ(c.udp_stream.senders.size(), 1U);
+  EXPECT_EQ(c.udp_stream.senders[0].address, "127.0.0.1");
 }
 
 TEST_F(DaemonConfigTest, LeftOutKeysTakeTheDefaults) {
@@ -442,6 +444,40 @@ TEST_F(DaemonConfigTest, ReadsTheRobotPortAndHoldon) {
   expect_error("robot:\n  robot_port: -1\n", 2, "outside [0, 65535]");
   expect_error("robot:\n  robot_port: any\n", 2, "expected a whole number");
   expect_error("robot:\n  holdon: sometimes\n", 2, "'robot.holdon': expected true or false");
+}
+
+TEST_F(DaemonConfigTest, ReadsTheUdpStreamsSenders) {
+  const std::string udp = "signals:\n  - {name: s1, source: udp, channel: 0}\n";
+  const DaemonConfig d = load(udp + control());
+  ASSERT_EQ(d.udp_stream.senders.size(), 1U);
+  EXPECT_EQ(d.udp_stream.senders[0].address, "127.0.0.1");
+  EXPECT_EQ(d.udp_stream.senders[0].port, 0);
+  const DaemonConfig c = load(udp +
+                              "udp_stream:\n  listen_address: 0.0.0.0\n  "
+                              "senders: [10.0.0.5, 10.0.0.6:5000]\n" +
+                              control());
+  ASSERT_EQ(c.udp_stream.senders.size(), 2U);
+  EXPECT_EQ(c.udp_stream.senders[0].address, "10.0.0.5");
+  EXPECT_EQ(c.udp_stream.senders[0].port, 0);
+  EXPECT_EQ(c.udp_stream.senders[1].address, "10.0.0.6");
+  EXPECT_EQ(c.udp_stream.senders[1].port, 5000);
+  expect_error("udp_stream:\n  senders: [127.0.0.1, host.local]\n", 2,
+               "'udp_stream.senders': 'host.local' is not an IPv4 address", 24);
+  expect_error("udp_stream:\n  senders: [\"127.0.0.1:0\"]\n", 2,
+               "'127.0.0.1:0': the port must be 1..65535");
+  expect_error("udp_stream:\n  senders: [\"127.0.0.1:99999\"]\n", 2, "the port must be 1..65535");
+  expect_error("udp_stream:\n  senders: [\"127.0.0.1:\"]\n", 2, "the port must be 1..65535");
+  expect_error("udp_stream:\n  senders: []\n", 2, "at least one sender");
+  expect_error("udp_stream:\n  senders: [127.0.0.1, 127.0.0.1]\n", 2, "listed twice");
+  std::string many;
+  for (int i = 1; i <= 17; ++i) {
+    many += (i == 1 ? "10.0.0." : ", 10.0.0.") + std::to_string(i);
+  }
+  expect_error("udp_stream:\n  senders: [" + many + "]\n", 2, "17 senders; at most 16");
+  // Open to the network, the stream must name its senders: the default takes local ones only.
+  expect_error(udp + "udp_stream:\n  listen_address: 0.0.0.0\n", 4,
+               "list the sensors in udp_stream.senders");
+  load(udp + "udp_stream:\n  listen_address: 127.0.0.2\n" + control());
 }
 
 TEST_F(DaemonConfigTest, ReportsSyntaxErrorsAndMissingFiles) {

@@ -10,8 +10,16 @@ constexpr std::uint64_t kRestartGap = 1000;
 }  // namespace
 
 UdpSignalSource::UdpSignalSource(const net::Endpoint& listen,
-                                 const std::vector<ChannelMap>& channels)
+                                 const std::vector<ChannelMap>& channels,
+                                 const std::vector<net::Endpoint>& senders)
     : socket_(listen) {
+  if (senders.empty() || senders.size() > kMaxSenders) {
+    throw std::invalid_argument("a UDP signal source needs 1.." + std::to_string(kMaxSenders) +
+                                " allowed senders");
+  }
+  for (const net::Endpoint& e : senders) {
+    senders_[sender_count_++] = e;
+  }
   if (channels.empty() || channels.size() > kMaxSignals) {
     throw std::invalid_argument("a UDP signal source needs 1..64 channels");
   }
@@ -24,6 +32,16 @@ UdpSignalSource::UdpSignalSource(const net::Endpoint& listen,
   }
 }
 
+bool UdpSignalSource::allowed(const net::Endpoint& from) const noexcept {
+  for (std::size_t i = 0; i < sender_count_; ++i) {
+    const net::Endpoint& s = senders_[i];
+    if (s.same_host(from) && (s.addr.sin_port == 0 || s.addr.sin_port == from.addr.sin_port)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 void UdpSignalSource::poll(std::int64_t now_ns, SignalFrame& frame) noexcept {
   SignalDatagram latest;
   bool have = false;
@@ -34,6 +52,10 @@ void UdpSignalSource::poll(std::int64_t now_ns, SignalFrame& frame) noexcept {
     const net::RecvStatus st = socket_.receive(buffer_.data(), buffer_.size(), size, from, 0);
     if (st == net::RecvStatus::kNothing || st == net::RecvStatus::kError) {
       break;
+    }
+    if (!allowed(from)) {
+      counters_.foreign.fetch_add(1, std::memory_order_relaxed);
+      continue;
     }
     SignalDatagram d;
     if (st == net::RecvStatus::kTruncated || decode(buffer_.data(), size, d) != DecodeResult::kOk ||
