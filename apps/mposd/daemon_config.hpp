@@ -32,9 +32,10 @@ struct RobotConfig {
   std::string listen_address = "0.0.0.0";
   int listen_port = 49152;
   std::string robot_address = "127.0.0.1";  // only packets from this address are answered
-  int robot_port = 0;   // the controller's UDP port; 0: learned when each RSI session opens
-  bool holdon = false;  // HOLDON of the RKorr channel in the robot's RSI config
-  int cycle_ms = 12;    // 4 (KRC4 IPO_FAST) or 12 (KRC2 / IPO)
+  // The controller's UDP source port; 0 learns it from the first packets of each RSI session.
+  // Any other port on the robot's address is foreign.
+  int robot_port = 0;
+  int cycle_ms = 12;                   // 4 (KRC4 IPO_FAST) or 12 (KRC2 / IPO)
   std::string sensor_type = "ImFree";  // <Sen Type="…">, as in the robot's RSI config
   CorrectionMode mode = CorrectionMode::kRelative;
   int silence_cycles = 10;  // the robot is gone after this many cycles without a packet
@@ -44,6 +45,9 @@ struct RobotConfig {
   std::string done_tag;
   std::string fault_tag;
   std::string request_tag;  // input tag: the robot program's request flag; empty: none
+  // Must match HOLDON of the RKorr RECEIVE element in the robot's RSI Ethernet config: what the
+  // controller does with a late answer (false: resets the value; true: repeats the last one).
+  bool holdon = false;
 };
 
 enum class SourceKind { kRsiTag, kUdpStream, kReplay };
@@ -60,9 +64,18 @@ struct SignalConfig {
   double max_jump = std::numeric_limits<double>::infinity();  // per sample; larger is invalid
 };
 
+// A sender the UDP stream accepts datagrams from.
+struct UdpSender {
+  std::string address;  // dotted IPv4
+  int port = 0;         // 0: any port of that address
+};
+
 struct UdpStreamConfig {
   std::string listen_address = "127.0.0.1";
   int port = 49200;
+  // Datagrams from anyone else are dropped and counted (foreign). Must be given when
+  // listen_address is not a loopback address and a signal uses the stream.
+  std::vector<UdpSender> senders{{"127.0.0.1", 0}};
 };
 
 struct ReplayConfig {
@@ -147,8 +160,12 @@ struct DaemonConfig {
   ControlConfig control;
 };
 
-// Throws FileError (file:line:column: reason) for syntax errors, unknown or missing keys, bad
-// values and inconsistencies (a signal naming an RSI tag that is not an input tag, …).
+// Throws FileError (file:line:column: reason) for syntax errors, duplicate, unknown or missing
+// keys, bad values and inconsistencies (a signal naming an RSI tag that is not an input tag, …),
+// and for everything the daemon's start-up would refuse because of the configuration: addresses
+// that are not IPv4, RSI tags or a sensor type the RSI link does not accept, a model or replay
+// trace that does not load or does not fit, a control socket path that cannot be bound. What it
+// cannot know without starting (a port in use, real-time rights) is left to start-up.
 DaemonConfig load_daemon_config(const std::string& file);
 
 }  // namespace mpos::config

@@ -16,30 +16,34 @@ robot:
   listen_address: 0.0.0.0   # where mposd receives the controller's <Rob> packets (default 0.0.0.0)
   listen_port: 49152        # UDP port, as in the robot's RSI Ethernet config (default 49152)
   robot_address: 127.0.0.1  # only datagrams from this address are answered (default 127.0.0.1)
-  robot_port: 0             # the controller's UDP source port; 0 learns it when each RSI session
-                            # opens, and any other port of robot_address is foreign (default 0)
-  holdon: false             # HOLDON of the RKorr RECEIVE element in the robot's RSI Ethernet
-                            # config: what the controller does with an answer it did not take in
-                            # time (false: the value is reset; true: the last is repeated). mposd
-                            # keeps its books of what the robot holds by it (default false)
+  robot_port: 0             # the controller's UDP source port, 0..65535; 0 learns it from the first
+                            # packets of each RSI session; any other port on the robot's address is
+                            # foreign (default 0)
   cycle_ms: 12              # 12 (KRC2, IPO) or 4 (KRC4, IPO_FAST) (default 12)
-  sensor_type: ImFree       # the <Sen Type="…"> the controller expects (its SENTYPE) (default ImFree)
+  sensor_type: ImFree       # the <Sen Type="…"> the controller expects (its SENTYPE): 1..31 printable
+                            # ASCII characters, none of " ' < > & (default ImFree)
   correction_mode: relative # relative: each RKorr adds to the offset; absolute: RKorr is the offset
   silence_cycles: 10        # cycles without a packet before the robot counts as gone (default 10)
   dofs: [X, Y, Z]           # RKorr components mposd drives; the others are sent as 0 (default X, Y, Z)
-  input_tags: [AK.A1, AK.A2, AK.A3, AK.A4, In.i1]  # values read from <Rob>: Name or Group.attr (default none)
+  input_tags: [AK.A1, AK.A2, AK.A3, AK.A4, In.i1]  # values read from <Rob>: Name or Group.attr, at
+                            # most 32, each part [A-Za-z_][A-Za-z0-9_]*, ≤ 31 characters (default none)
   status_tag: DiO           # output tags written in <Sen> for the robot program (default: not sent)
   done_tag: Out.o1
   fault_tag: Out.o2
   request_tag: In.i1        # input tag: the robot program's request flag; rising edge = position,
                             # falling edge = stop and hand back (default: none)
+  holdon: false             # must match HOLDON of the RKorr RECEIVE element in the robot's RSI
+                            # Ethernet config: what the controller does with a late answer; false
+                            # resets the value, true repeats the last one. mposd's books of what
+                            # the robot holds follow it (default false)
 
 acquisition_hz: 250         # signal acquisition rate, Hz (default 250)
 
 signals:                    # the signals, in order; at most 64
   - name: s1
     source: rsi             # rsi (a robot input tag), udp (the UDP signal stream) or replay (a trace)
-    tag: AK.A1              # rsi: one of robot.input_tags
+    tag: AK.A1              # rsi: one of robot.input_tags (udp: `channel: 0..63`, the value's index
+                            # in the datagram; replay: `column`, the trace's signal, default the name)
     min: 20.0               # valid range, signal units; outside it the sample is invalid (default none)
     max: 150.0
     timeout_ms: 50          # a value older than this is invalid, ms (default 100)
@@ -48,9 +52,13 @@ signals:                    # the signals, in order; at most 64
   - {name: s3, source: rsi, tag: AK.A3, min: 20.0, max: 150.0, timeout_ms: 50}
   - {name: s4, source: rsi, tag: AK.A4, min: 20.0, max: 150.0, timeout_ms: 50}
 
-udp_stream:                 # network sensors (see drivers/udp/README.md for the datagram)
+udp_stream:                 # network sensors (drivers/udp/include/mpos/udp/signal_datagram.hpp: the datagram)
   listen_address: 127.0.0.1 # (default 127.0.0.1)
   port: 49200               # (default 49200)
+  senders: [127.0.0.1]      # who may send: IPv4 addresses, "a.b.c.d:port" for one source port only;
+                            # at most 16. Datagrams from anyone else are dropped and counted (foreign,
+                            # in `mpos status` counters.udp_stream). Required when listen_address is
+                            # not a loopback address (default [127.0.0.1]: local senders only)
 
 # replay:                   # signals with source: replay read this trace (mpos-trace v1)
 #   trace: training/examples/xyz.trace.csv

@@ -1,45 +1,95 @@
 #include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <sstream>
 
 #include "daemon_config.hpp"
 #include "mpos/training/file_error.hpp"
+#include "mpos/training/model_file.hpp"
+#include "mpos/training/solver.hpp"
+#include "mpos/training/trace.hpp"
 
 namespace mpos::config {
 namespace {
 
+namespace fs = std::filesystem;
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
 class DaemonConfigTest : public ::testing::Test {
  protected:
-  std::string write(const std::string& text) {
-    path_ = std::filesystem::temp_directory_path() / ("mposd_cfg_" + std::to_string(::getpid()) +
-                                                      "_" + std::to_string(counter_++) + ".yaml");
-    std::ofstream(path_) << text;
-    return path_.string();
+  DaemonConfigTest()
+      : dir_(fs::temp_directory_path() /
+             ("mposd_cfg_" + std::to_string(::getpid()) + "_" +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
   }
-  void TearDown() override { std::filesystem::remove(path_); }
+  ~DaemonConfigTest() override { fs::remove_all(dir_); }
 
-  // Expects load to fail at `line` with `what` in the message.
-  void expect_error(const std::string& text, std::size_t line, const std::string& what) {
+  std::string write(const std::string& text) {
+    const fs::path p = dir_ / ("config_" + std::to_string(counter_++) + ".yaml");
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+
+  // The control socket in this test's directory: the default /run/mpos need not exist here.
+  std::string control() const {
+    return "control: {socket: " + (dir_ / "mposd.sock").string() + "}\n";
+  }
+
+  DaemonConfig load(const std::string& text) { return load_daemon_config(write(text)); }
+
+  // Expects load to fail at `line` (and `column`, unless 0) with `what` in the message.
+  std::string expect_error(const std::string& text, std::size_t line, const std::string& what,
+                           std::size_t column = 0) {
     const std::string file = write(text);
     try {
       load_daemon_config(file);
-      FAIL() << "accepted: " << what;
+      ADD_FAILURE() << "accepted: " << what;
     } catch (const FileError& e) {
       EXPECT_EQ(e.line(), line) << e.what();
+      if (column != 0) {
+        EXPECT_EQ(e.column(), column) << e.what();
+      }
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
       EXPECT_EQ(std::string(e.what()).rfind(file, 0), 0U) << e.what();
+      return e.what();
     }
+    return "";
   }
 
-  std::filesystem::path path_;
+  fs::path dir_;
   int counter_ = 0;
 };
 
 TEST_F(DaemonConfigTest, TheShippedExampleLoadsWithItsValues) {
+  const std::string example =
+      read_file(std::string(MPOS_SOURCE_DIR) + "/board/config/mposd.example.yaml");
+  ASSERT_NE(example.find("/run/mpos/mposd.sock"), std::string::npos);
   const DaemonConfig c =
-      load_daemon_config(std::string(MPOS_SOURCE_DIR) + "/board/config/mposd.example.yaml");
+      load(replace_all(example, "/run/mpos/mposd.sock", (dir_ / "mposd.sock").string()));
   EXPECT_EQ(c.robot.cycle_ms, 12);
   EXPECT_EQ(c.robot.mode, CorrectionMode::kRelative);
   EXPECT_EQ(c.robot.dofs.size(), 3U);
@@ -50,13 +100,30 @@ TEST_F(DaemonConfigTest, TheShippedExampleLoadsWithItsValues) {
   EXPECT_EQ(c.control.mode, 0660);
   EXPECT_EQ(c.robot.done_tag, "Out.o1");
   EXPECT_EQ(c.rt.rsi.priority, 90);
+  EXPECT_EQ(c.robot.robot_port, 0);
+  EXPECT_FALSE(c.robot.holdon);
+  ASSERT_EQ(c.udp_stream.senders.size(), 1U);
+  EXPECT_EQ(c.udp_stream.senders[0].address, "127.0.0.1");
 }
 
-TEST_F(DaemonConfigTest, AnEmptyMapTakesTheDefaults) {
-  const DaemonConfig c = load_daemon_config(write("{}\n"));
+TEST_F(DaemonConfigTest, LeftOutKeysTakeTheDefaults) {
+  const DaemonConfig c = load(control());
   EXPECT_EQ(c.robot.listen_port, 49152);
+  EXPECT_EQ(c.robot.robot_port, 0);
+  EXPECT_FALSE(c.robot.holdon);
   EXPECT_DOUBLE_EQ(c.controller.kp, 0.2);
   EXPECT_TRUE(c.signals.empty());
+}
+
+// The default socket is /run/mpos/mposd.sock; where /run/mpos does not exist start-up cannot bind
+// it, and the check says so.
+TEST_F(DaemonConfigTest, AnEmptyMapNeedsTheDefaultSocketDirectory) {
+  std::error_code ec;
+  if (fs::is_directory("/run/mpos", ec)) {
+    EXPECT_EQ(load("{}\n").control.socket, "/run/mpos/mposd.sock");
+  } else {
+    expect_error("{}\n", 1, "the default control.socket");
+  }
 }
 
 TEST_F(DaemonConfigTest, RejectsUnknownKeysWithTheirLine) {
@@ -82,7 +149,8 @@ TEST_F(DaemonConfigTest, RejectsInconsistentSignals) {
   expect_error(robot + "signals:\n  - {name: s1, source: rsi}\n", 4, "'signals[0].tag': missing");
   expect_error(robot + "signals:\n  - {name: s1, source: udp}\n", 4, "channel");
   expect_error(robot +
-                   "signals:\n  - {name: s1, source: rsi, tag: AK.A1}\n  - {name: s1, source: rsi, "
+                   "signals:\n  - {name: s1, source: rsi, tag: AK.A1}\n  - "
+                   "{name: s1, source: rsi, "
                    "tag: AK.A1}\n",
                5, "defined twice");
   expect_error(robot + "signals:\n  - {name: s1, source: rsi, tag: AK.A1, min: 5, max: 1}\n", 4,
@@ -102,15 +170,314 @@ TEST_F(DaemonConfigTest, ChecksTheTrainingAndPositioningKeys) {
   expect_error("training:\n  range_mm: 20\n", 2, "training range exceeds");
   expect_error("controller:\n  kind: pid\n", 2, "kind");
   expect_error("positioning:\n  tolerance_mm: -1\n", 2, "tolerance_mm");
-  const DaemonConfig c = load_daemon_config(
-      write("robot:\n  input_tags: [In.i1]\n  request_tag: In.i1\npositioning:\n  hold_ms: "
-            "200\ntraining:\n  dofs: [Y]\n  directory: /tmp/x\ncontroller:\n  kind: "
-            "proportional\n"));
+  const DaemonConfig c = load(
+      "robot:\n  input_tags: [In.i1]\n  request_tag: In.i1\npositioning:\n  "
+      "hold_ms: "
+      "200\ntraining:\n  dofs: [Y]\n  directory: /tmp/x\ncontroller:\n  kind: "
+      "proportional\n" +
+      control());
   EXPECT_EQ(c.robot.request_tag, "In.i1");
   EXPECT_DOUBLE_EQ(c.positioning.hold_ms, 200.0);
   EXPECT_EQ(c.training.dofs, std::vector<Dof>{Dof::Y});
   EXPECT_EQ(c.training.directory, "/tmp/x");
   EXPECT_EQ(c.controller.kind, ControllerKind::kProportional);
+}
+
+// yaml-cpp keeps the first of two equal keys; the second (here a limit of 1 km) was never read nor
+// checked.
+TEST_F(DaemonConfigTest, RejectsADuplicateKeyNamingBothPlaces) {
+  const std::string what = expect_error("limits:\n  max_offset_mm: 10\n  max_offset_mm: 1e9\n", 3,
+                                        "duplicate key 'limits.max_offset_mm'", 3);
+  EXPECT_NE(what.find("first at " + dir_.string() + "/"), std::string::npos) << what;
+  EXPECT_NE(what.find(".yaml:2:3)"), std::string::npos) << what;
+  expect_error("robot: {cycle_ms: 12}\nlimits: {}\nrobot: {cycle_ms: 4}\n", 3,
+               "duplicate key 'robot'", 1);
+  expect_error("signals:\n  - {name: s1, source: udp, channel: 0, channel: 5}\n", 2,
+               "duplicate key 'signals[0].channel'", 41);
+  expect_error(
+      "rt:\n  threads:\n    rsi: {priority: 90}\n    compute: {}\n    "
+      "rsi: {}\n",
+      5, "duplicate key 'rt.threads.rsi'", 5);
+  // Equal as text, however quoted: MapReader looks keys up by their text.
+  expect_error("limits:\n  max_step_mm: 0.1\n  \"max_step_mm\": 5\n", 3, "duplicate key");
+}
+
+TEST_F(DaemonConfigTest, RejectsKeysThatAreNotPlainNames) {
+  expect_error("? [a, b] : 1\n", 1, "complex key");
+  expect_error("robot:\n  ? [cycle_ms]\n  : 4\n", 2,
+               "a complex key (a list used as a key) in 'robot'");
+  expect_error("robot:\n  ? {cycle_ms: 4}\n  : 4\n", 2, "a complex key (a map used as a key)");
+  expect_error("x: &k cycle_ms\nrobot:\n  *k : 4\n", 3, "an alias as a key");
+  expect_error("robot:\n  ~: 4\n", 2, "an empty key");
+}
+
+TEST_F(DaemonConfigTest, RejectsASecondDocument) {
+  expect_error("limits: {max_offset_mm: 10}\n---\nlimits: {max_offset_mm: 1e9}\n", 2,
+               "a second YAML document");
+}
+
+TEST_F(DaemonConfigTest, RejectsADirectoryOrAHugeFileAsAWhole) {
+  try {
+    load_daemon_config(dir_.string());
+    ADD_FAILURE() << "a directory was accepted";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 0U);
+    EXPECT_EQ(std::string(e.what()), dir_.string() + ": is a directory, not a configuration file");
+  }
+  try {
+    load_daemon_config("/dev/zero");  // never ends: must not be read without bound
+    ADD_FAILURE() << "/dev/zero was accepted";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than 16 MiB"), std::string::npos) << e.what();
+  }
+}
+
+// mposd itself: bad input is exit status 2 with the reason on stderr.
+TEST_F(DaemonConfigTest, MposdCheckExitsTwoWithTheReason) {
+  const auto run = [&](const std::string& config, std::string& err) {
+    const fs::path out = dir_ / "stderr.txt";
+    const std::string cmd = std::string(MPOS_MPOSD) + " --check --config '" + config + "' 2>'" +
+                            out.string() + "' >/dev/null";
+    const int status = std::system(cmd.c_str());
+    err = read_file(out);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  std::string err;
+  const std::string complex = write("? [a, b] : 1\n");
+  EXPECT_EQ(run(complex, err), 2);
+  EXPECT_NE(err.find(complex + ":1:3: a complex key"), std::string::npos) << err;
+  EXPECT_EQ(run(dir_.string(), err), 2);
+  EXPECT_NE(err.find("is a directory"), std::string::npos) << err;
+  const std::string dup = write("limits:\n  max_offset_mm: 10\n  max_offset_mm: 1e9\n");
+  EXPECT_EQ(run(dup, err), 2);
+  EXPECT_NE(err.find(dup + ":3:3: duplicate key"), std::string::npos) << err;
+  EXPECT_EQ(run(write(control()), err), 0) << err;
+}
+
+// read_string_list compared each name with all before it: 200 000 tags took more than 20 s.
+TEST_F(DaemonConfigTest, ChecksLongListsForDuplicatesInLinearTime) {
+  std::string tags;
+  for (int i = 0; i < 200000; ++i) {
+    tags += (i == 0 ? "t" : ", t") + std::to_string(i);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::string what =
+      expect_error("robot:\n  input_tags: [" + tags + ", t7]\n", 2, "'t7' is listed twice");
+  EXPECT_NE(what.find(".yaml:2:44)"), std::string::npos) << what;  // first at: the first t7
+  expect_error("robot:\n  input_tags: [" + tags + "]\n", 2, "200000 tags; RSI carries at most 32");
+  std::cout << "two configurations of 200 000 tags checked in "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
+            << " s\n";
+  expect_error("training:\n  dofs: [X, Y, X]\n", 2, "'X' is listed twice");
+  // Signals are counted before each is read and compared.
+  std::string signals;
+  for (int i = 0; i < 100000; ++i) {
+    signals +=
+        (i == 0 ? "{name: s" : ", {name: s") + std::to_string(i) + ", source: udp, channel: 0}";
+  }
+  expect_error("signals: [" + signals + "]\n", 1, "100000 signals; at most 64");
+}
+
+TEST_F(DaemonConfigTest, RejectsAddressesTheSocketsDoNotTake) {
+  expect_error("robot:\n  listen_address: 300.1.1.1\n", 2,
+               "'robot.listen_address': '300.1.1.1' is not an IPv4 address", 19);
+  expect_error("robot:\n  robot_address: localhost\n", 2,
+               "'robot.robot_address': 'localhost' is not an IPv4");
+  expect_error("udp_stream:\n  listen_address: \"::1\"\n", 2,
+               "'udp_stream.listen_address': '::1' is not an IPv4");
+  const DaemonConfig c =
+      load("robot: {listen_address: 127.0.0.1, robot_address: 10.0.0.2}\n" + control());
+  EXPECT_EQ(c.robot.robot_address, "10.0.0.2");
+}
+
+TEST_F(DaemonConfigTest, RejectsInputTagsTheRsiLinkRefuses) {
+  std::string tags;
+  for (int i = 0; i < 32; ++i) {
+    tags += (i == 0 ? "t" : ", t") + std::to_string(i);
+  }
+  EXPECT_EQ(load("robot:\n  input_tags: [" + tags + "]\n" + control()).robot.input_tags.size(),
+            32U);
+  expect_error("robot:\n  input_tags: [" + tags + ", t32]\n", 2, "33 tags; RSI carries at most 32");
+  expect_error("robot:\n  input_tags: [AK.A1, 1x]\n", 2, "'robot.input_tags': RSI tag \"1x\"", 23);
+  expect_error("robot:\n  input_tags:\n    - DiL\n    - DiL.x\n", 4, "both as a text element");
+  expect_error("robot:\n  input_tags: [A.b.c]\n", 2, "more than one '.'");
+  expect_error("robot:\n  input_tags: [" + std::string(32, 'a') + "]\n", 2, "longer than 31");
+}
+
+TEST_F(DaemonConfigTest, RejectsASensorTypeTheReplyCannotCarry) {
+  for (const std::string& bad :
+       std::vector<std::string>{"'a\"b'", "\"a<b\"", "\"a>b\"", "\"a&b\"", "\"a'b\"", "\"é\"",
+                                "\"\"", "\"a\\tb\"", std::string(32, 'x')}) {
+    expect_error("robot:\n  sensor_type: " + bad + "\n", 2, "'robot.sensor_type': RSI sensor Type",
+                 16);
+  }
+  EXPECT_EQ(
+      load("robot:\n  sensor_type: " + std::string(31, 'x') + "\n" + control()).robot.sensor_type,
+      std::string(31, 'x'));
+  // 5 MB: refused, and the message stays short.
+  const std::string what =
+      expect_error("robot:\n  sensor_type: " + std::string(5'000'000, 'x') + "\n", 2,
+                   "longer than 31 characters");
+  EXPECT_LT(what.size(), 1000U);
+}
+
+TEST_F(DaemonConfigTest, RejectsOutputTagsTheReplyCannotCarry) {
+  expect_error("robot:\n  status_tag: DiO\n  done_tag: DiO\n", 3,
+               "'robot.done_tag': RSI tag \"DiO\": listed twice");
+  expect_error("robot:\n  status_tag: RKorr.X\n", 2,
+               "'robot.status_tag': RSI output tag \"RKorr\": that element is "
+               "written by mpos itself");
+  expect_error("robot:\n  fault_tag: IPOC\n", 2, "'robot.fault_tag'");
+  expect_error("robot:\n  done_tag: Out.9\n", 2, "'robot.done_tag': RSI tag \"Out.9\"");
+  expect_error("robot:\n  status_tag: Out\n  fault_tag: Out.o2\n", 3, "both as a text element");
+}
+
+TEST_F(DaemonConfigTest, RejectsUdpChannelsBeyondTheDatagram) {
+  expect_error("signals:\n  - {name: s1, source: udp, channel: 64}\n", 2, "64 is outside [0, 63]");
+  EXPECT_EQ(
+      load("signals:\n  - {name: s1, source: udp, channel: 63}\n" + control()).signals[0].channel,
+      63);
+}
+
+TEST_F(DaemonConfigTest, RejectsTheUdpStreamOnTheRobotsPort) {
+  const std::string udp = "signals:\n  - {name: s1, source: udp, channel: 0}\n";
+  expect_error(udp + "udp_stream: {port: 49152}\n", 3, "is robot.listen_port too");
+  expect_error(udp +
+                   "robot: {listen_address: 127.0.0.1, listen_port: "
+                   "49300}\nudp_stream: {port: 49300}\n",
+               4, "is robot.listen_port too");
+  // Different addresses of the host may share a port.
+  load(udp +
+       "robot: {listen_address: 127.0.0.2, listen_port: 49300}\nudp_stream: "
+       "{port: 49300}\n" +
+       control());
+}
+
+TEST_F(DaemonConfigTest, RejectsAModelThatDoesNotLoadOrFit) {
+  const std::string signals =
+      "signals:\n  - {name: s1, source: udp, channel: "
+      "0}\n  - {name: s2, source: udp, channel: "
+      "1}\n  - {name: s3, source: udp, channel: 2}\n";
+  const std::string s4 = "  - {name: s4, source: udp, channel: 3}\n";
+  // A model as a training or `mpos solve` writes it, from the shipped example trace.
+  const fs::path trace = dir_ / "xyz.trace.csv";
+  fs::copy_file(std::string(MPOS_SOURCE_DIR) + "/training/examples/xyz.trace.csv", trace);
+  const auto model_of = [&](const fs::path& from, const std::string& name) {
+    ModelProvenance p;
+    p.source_trace = from.string();
+    p.trace_digest = file_digest(from);
+    p.created = "2026-01-01T00:00:00Z";
+    write_model(dir_ / name, solve(read_trace(from)), p);
+    return (dir_ / name).string();
+  };
+  const std::string model = model_of(trace, "model.json");
+  EXPECT_EQ(load(signals + s4 + "model: " + model + "\n" + control()).model, model);
+
+  expect_error(
+      signals + s4 + "model: " + (dir_ / "missing.json").string() + "\n" + control(), 6,
+      "'model': the model does not load: " + (dir_ / "missing.json").string() + ": cannot open");
+  std::ofstream(dir_ / "broken.json") << "{\"format\": ";
+  expect_error(signals + s4 + "model: " + (dir_ / "broken.json").string() + "\n" + control(), 6,
+               "not valid JSON");
+  expect_error(signals + "model: " + model + "\n" + control(), 5,
+               "'model': the model does not fit this configuration: the model "
+               "uses signal 's4'");
+  expect_error(signals + s4 + "robot: {dofs: [X, Y]}\ntraining: {dofs: [X, Y]}\nmodel: " + model +
+                   "\n" + control(),
+               8, "the model controls Z, which robot.dofs does not drive");
+  // Start-up reads the model's trace for the drop models: a broken one stops it.
+  const fs::path broken = dir_ / "broken.trace.csv";
+  fs::copy_file(trace, broken);
+  std::ofstream(broken, std::ios::app) << "not,a,row\n";
+  const std::string on_broken = model_of(trace, "on_broken.json");
+  std::string text = read_file(on_broken);
+  text = replace_all(text, trace.string(), broken.string());
+  text = replace_all(text, file_digest(trace), file_digest(broken));
+  std::ofstream(on_broken, std::ios::trunc) << text;
+  expect_error(signals + s4 + "model: " + on_broken + "\n" + control(), 6,
+               "'model': the model does not load: " + broken.string() + ":");
+}
+
+TEST_F(DaemonConfigTest, RejectsAReplayTraceThatDoesNotLoad) {
+  const std::string example = std::string(MPOS_SOURCE_DIR) + "/training/examples/xyz.trace.csv";
+  EXPECT_EQ(load("replay: {trace: " + example + "}\nsignals:\n  - {name: s2, source: replay}\n" +
+                 control())
+                .signals[0]
+                .column,
+            "s2");
+  expect_error(
+      "replay: {trace: /nonexistent.csv}\nsignals:\n  - {name: s2, source: "
+      "replay}\n",
+      1, "'replay.trace': the trace does not load: /nonexistent.csv: cannot open");
+  expect_error("replay: {trace: " + example +
+                   "}\nsignals:\n  - {name: s1, source: replay}\n  - {name: x, "
+                   "source: replay, "
+                   "column: s9}\n",
+               4, "'signals[1].column': the replay trace " + example + " has no signal 's9'");
+}
+
+TEST_F(DaemonConfigTest, RejectsAControlSocketStartUpCannotCreate) {
+  expect_error("control:\n  socket: /tmp/" + std::string(120, 'x') + "\n", 2,
+               "'control.socket': control socket path '/tmp/xxx", 11);
+  expect_error("control:\n  socket: " + (dir_ / "missing" / "s.sock").string() + "\n", 2,
+               "directory " + (dir_ / "missing").string() + ": No such file or directory");
+  std::ofstream(dir_ / "file") << "x";
+  expect_error("control:\n  socket: " + (dir_ / "file" / "s.sock").string() + "\n", 2,
+               (dir_ / "file").string() + " is not a directory");
+  expect_error("control:\n  socket: " + (dir_ / "file").string() + "\n", 2,
+               (dir_ / "file").string() + " holds a regular file, not a socket");
+  expect_error("control:\n  socket: " + dir_.string() + "\n", 2, "holds a directory, not a socket");
+  fs::create_symlink(dir_ / "gone", dir_ / "link");
+  expect_error("control:\n  socket: " + (dir_ / "link").string() + "\n", 2,
+               "holds a symbolic link");
+  EXPECT_TRUE(fs::exists(dir_ / "file"));
+}
+
+TEST_F(DaemonConfigTest, ReadsTheRobotPortAndHoldon) {
+  const DaemonConfig c = load("robot:\n  robot_port: 49153\n  holdon: true\n" + control());
+  EXPECT_EQ(c.robot.robot_port, 49153);
+  EXPECT_TRUE(c.robot.holdon);
+  EXPECT_EQ(load("robot: {robot_port: 65535, holdon: false}\n" + control()).robot.robot_port,
+            65535);
+  expect_error("robot:\n  robot_port: 65536\n", 2,
+               "'robot.robot_port': 65536 is outside [0, 65535]");
+  expect_error("robot:\n  robot_port: -1\n", 2, "outside [0, 65535]");
+  expect_error("robot:\n  robot_port: any\n", 2, "expected a whole number");
+  expect_error("robot:\n  holdon: sometimes\n", 2, "'robot.holdon': expected true or false");
+}
+
+TEST_F(DaemonConfigTest, ReadsTheUdpStreamsSenders) {
+  const std::string udp = "signals:\n  - {name: s1, source: udp, channel: 0}\n";
+  const DaemonConfig d = load(udp + control());
+  ASSERT_EQ(d.udp_stream.senders.size(), 1U);
+  EXPECT_EQ(d.udp_stream.senders[0].address, "127.0.0.1");
+  EXPECT_EQ(d.udp_stream.senders[0].port, 0);
+  const DaemonConfig c = load(udp +
+                              "udp_stream:\n  listen_address: 0.0.0.0\n  "
+                              "senders: [10.0.0.5, 10.0.0.6:5000]\n" +
+                              control());
+  ASSERT_EQ(c.udp_stream.senders.size(), 2U);
+  EXPECT_EQ(c.udp_stream.senders[0].address, "10.0.0.5");
+  EXPECT_EQ(c.udp_stream.senders[0].port, 0);
+  EXPECT_EQ(c.udp_stream.senders[1].address, "10.0.0.6");
+  EXPECT_EQ(c.udp_stream.senders[1].port, 5000);
+  expect_error("udp_stream:\n  senders: [127.0.0.1, host.local]\n", 2,
+               "'udp_stream.senders': 'host.local' is not an IPv4 address", 24);
+  expect_error("udp_stream:\n  senders: [\"127.0.0.1:0\"]\n", 2,
+               "'127.0.0.1:0': the port must be 1..65535");
+  expect_error("udp_stream:\n  senders: [\"127.0.0.1:99999\"]\n", 2, "the port must be 1..65535");
+  expect_error("udp_stream:\n  senders: [\"127.0.0.1:\"]\n", 2, "the port must be 1..65535");
+  expect_error("udp_stream:\n  senders: []\n", 2, "at least one sender");
+  expect_error("udp_stream:\n  senders: [127.0.0.1, 127.0.0.1]\n", 2, "listed twice");
+  std::string many;
+  for (int i = 1; i <= 17; ++i) {
+    many += (i == 1 ? "10.0.0." : ", 10.0.0.") + std::to_string(i);
+  }
+  expect_error("udp_stream:\n  senders: [" + many + "]\n", 2, "17 senders; at most 16");
+  // Open to the network, the stream must name its senders: the default takes local ones only.
+  expect_error(udp + "udp_stream:\n  listen_address: 0.0.0.0\n", 4,
+               "list the sensors in udp_stream.senders");
+  load(udp + "udp_stream:\n  listen_address: 127.0.0.2\n" + control());
 }
 
 TEST_F(DaemonConfigTest, ReportsSyntaxErrorsAndMissingFiles) {
