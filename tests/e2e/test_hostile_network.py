@@ -8,7 +8,7 @@ robot's own sum of the answers it took.
   random CYCLE MODE SEED PORT   a seeded random schedule of network faults over training,
                                 positioning and tracking: no violation, and the books equal the
                                 robot's sum wherever mposd trusts them (else it raised a fault)
-  liveness CYCLE MODE PORT      duplicates, reordering by up to three packets and lone strays
+  liveness CYCLE MODE PORT      duplicates, reordering by a few packets and lone strays
                                 while two parts are positioned: both done, no fault
   reproductions MODE PORT       issue 9's reproductions, one after another, in one cell
   mismatch PORT                 a robot sending every 4 ms against a configured 12 ms
@@ -121,7 +121,9 @@ def reorder(rng, c, depth=4):
 
 
 def reorder_few(rng, c):
-    return reorder(rng, c, 3)
+    # A few packets: three at 4 ms, two at 12 ms. Three cycles at 12 ms (42 ms late) outlast the
+    # harness's 50 ms signal timeout, and then the signals are rightly invalid.
+    return reorder(rng, c, 3 if c == 4 else 2)
 
 
 def stray(rng, c):

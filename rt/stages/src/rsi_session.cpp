@@ -1,5 +1,9 @@
 #include "mpos/rt/rsi_session.hpp"
 
+#include <algorithm>
+#include <array>
+#include <numeric>
+
 namespace mpos::rt {
 
 const char* to_string(PacketOrder order) noexcept {
@@ -32,45 +36,68 @@ void RsiSession::close() noexcept {
 
 bool RsiSession::extend_run(std::uint64_t ipoc, std::uint16_t port,
                             std::int64_t received_ns) noexcept {
-  if (run_.count > 0 && port == run_.port && ipoc <= run_.last) {
-    return false;  // a duplicate or an overtaken packet of the run: neither helps nor breaks it
+  if (run_.count > 0 && port != run_.port) {
+    run_ = Run{};
   }
-  if (run_.count == 0 || port != run_.port) {
-    run_ = Run{ipoc, 0, received_ns, 1, 0, port};
+  for (std::size_t i = 0; i < run_.count; ++i) {
+    if (run_.ipoc[i] == ipoc) {
+      return false;  // a duplicate: it neither helps nor breaks the run
+    }
+  }
+  // The newest kRunMax packets, whatever their order: an overtaken one still belongs.
+  const std::size_t slot = run_.count < kRunMax ? run_.count++ : run_.oldest++ % kRunMax;
+  run_.ipoc[slot] = ipoc;
+  run_.at[slot] = received_ns;
+  run_.port = port;
+  if (run_.count < static_cast<std::size_t>(kRunPackets)) {
     return false;
   }
-  // A run tolerates a lost or reordered packet (an increment of two or three steps); its step
-  // is the smallest increment, and it must have come three times.
-  constexpr std::uint64_t kMaxMultiple = 3;
-  const std::uint64_t inc = ipoc - run_.last;
-  if (run_.count == 1) {
-    run_.step = inc;
-    run_.exact = 1;
-  } else if (inc == run_.step) {
-    ++run_.exact;
-  } else if (inc % run_.step == 0 && inc / run_.step <= kMaxMultiple) {
-    // a packet of the run was lost or is still on its way
-  } else if (run_.step % inc == 0 && run_.step / inc <= kMaxMultiple) {
-    run_.step = inc;  // the first increment spanned a lost packet
-    run_.exact = 1;
-  } else {
-    run_ = Run{ipoc, 0, received_ns, 1, 0, port};
+  // The step is the greatest common divisor of the IPOC differences, so one reordered or lost
+  // packet cannot make it two steps; it must separate three neighbours exactly (a stray with an
+  // odd IPOC makes it small and then nothing is that close), and the run must be dense (at least
+  // half of the IPOCs between its ends came), so that one far stray cannot open it.
+  std::array<std::uint64_t, kRunMax> sorted{};
+  for (std::size_t i = 0; i < run_.count; ++i) {  // insertion: at most eight
+    std::size_t j = i;
+    for (; j > 0 && sorted[j - 1] > run_.ipoc[i]; --j) {
+      sorted[j] = sorted[j - 1];
+    }
+    sorted[j] = run_.ipoc[i];
+  }
+  std::uint64_t step = 0;
+  for (std::size_t i = 1; i < run_.count; ++i) {
+    step = std::gcd(step, sorted[i] - sorted[0]);
+  }
+  int exact = 0;
+  for (std::size_t i = 1; i < run_.count; ++i) {
+    exact += sorted[i] - sorted[i - 1] == step ? 1 : 0;
+  }
+  const std::uint64_t span = (sorted[run_.count - 1] - sorted[0]) / step;
+  const auto [first, last] =
+      std::minmax_element(run_.at.begin(), run_.at.begin() + static_cast<std::ptrdiff_t>(run_.count));
+  if (exact < kRunPackets - 1 || 2 * run_.count < span + 1 || *last - *first < min_run_ns_) {
     return false;
   }
-  run_.last = ipoc;
-  ++run_.count;
-  return run_.count >= kRunPackets && run_.exact >= kRunPackets - 1 &&
-         received_ns - run_.first_ns >= min_run_ns_;
+  run_.step = step;
+  run_.newest = sorted[run_.count - 1];
+  return true;
 }
 
 void RsiSession::open_from_run() noexcept {
   open_ = true;
   silent_ = false;
   port_ = run_.port;
-  newest_ = run_.last;
+  newest_ = run_.newest;
   step_ = run_.step;
-  seen_ = 1;
+  seen_ = 0;
   span_ = 0;
+  for (std::size_t i = 0; i < run_.count; ++i) {
+    const std::uint64_t k = (newest_ - run_.ipoc[i]) / step_;
+    span_ = std::max(span_, k);
+    if (k < kWindow) {
+      seen_ |= std::uint64_t{1} << k;
+    }
+  }
   run_ = Run{};
 }
 

@@ -23,6 +23,44 @@ TEST(RsiSession, OpensDespiteDuplicatesAndReorderingWhileItOpens) {
   EXPECT_EQ(s.port(), 7U);
 }
 
+// Seen in the hostile-network test: every other packet overtaken while a session opens made a
+// step of two cycles.
+TEST(RsiSession, EveryOtherPacketOvertakenStillGivesTheStepOfOneCycle) {
+  RsiSession s(0, 10, kCycle);
+  const std::uint64_t order[] = {1012, 1000, 1036, 1024, 1060, 1048, 1084, 1072};
+  std::int64_t t = 0;
+  for (std::uint64_t ipoc : order) {
+    s.judge(ipoc, 7, t += kCycle);
+  }
+  ASSERT_TRUE(s.open());
+  EXPECT_EQ(s.step(), 12U);
+  EXPECT_EQ(s.judge(1096, 7, t += kCycle).order, PacketOrder::kNext);
+}
+
+TEST(RsiSession, AFarStrayOrAnOddOneInTheRunOpensNothingWrong) {
+  RsiSession far(0, 10, kCycle);
+  std::int64_t t = 0;
+  far.judge(9000, 7, t += kCycle);  // a stray, far ahead
+  for (const std::uint64_t ipoc : std::initializer_list<std::uint64_t>{100, 104, 108, 112}) {
+    far.judge(ipoc, 7, t += kCycle);
+  }
+  EXPECT_FALSE(far.open());  // 9000 makes the run thin
+  for (const std::uint64_t ipoc : std::initializer_list<std::uint64_t>{116, 120, 124, 128, 132}) {
+    far.judge(ipoc, 7, t += kCycle);
+  }
+  ASSERT_TRUE(far.open());  // once it has aged out of the run
+  EXPECT_LE(far.newest(), 132U);
+  EXPECT_EQ(far.step(), 4U);
+  RsiSession odd(0, 10, kCycle);
+  t = 0;
+  for (const std::uint64_t ipoc :
+       std::initializer_list<std::uint64_t>{100, 101, 104, 108, 112, 116, 120, 124, 128, 132}) {
+    odd.judge(ipoc, 7, t += kCycle);
+  }
+  ASSERT_TRUE(odd.open());
+  EXPECT_EQ(odd.step(), 4U);
+}
+
 TEST(RsiSession, ABurstOfDelayedPacketsReleasedAtOnceOpensNothing) {
   RsiSession s(0, 10, kCycle);
   for (std::uint64_t i = 0; i < 20; ++i) {

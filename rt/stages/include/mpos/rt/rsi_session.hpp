@@ -3,10 +3,12 @@
 // IPOC alone. No heap, no I/O: the RSI stage calls judge() once per packet.
 //
 // The robot is one port of its address: the configured one, or, with robot_port 0, the one a
-// session opened on. A session opens when a run of kRunPackets packets comes from one port
-// with IPOCs rising by one constant step, three times exactly (a lost or overtaken packet in
-// between is tolerated, a duplicate ignored): a lone stray or a replayed packet cannot open
-// one, and the step is learned from three equal increments, never from one odd gap.
+// session opened on. A session opens on a run of packets from one port, in whatever order
+// they came (a duplicate is ignored): at least kRunPackets of them, three of them one step
+// apart exactly, the step being the greatest common divisor of their IPOC differences, and at
+// least half of the IPOCs between the run's ends present. A lone stray or a replayed packet
+// cannot open one, reordering cannot make the step two steps, and one odd gap cannot make it
+// anything.
 // In an open session a packet is
 //   kNext           newest + k·step, 1 ≤ k ≤ max_forward steps (k − 1 packets were lost)
 //   kDuplicate      the newest IPOC again
@@ -27,6 +29,8 @@
 // It costs three cycles (12 ms at 4 ms, 36 ms at 12 ms) of answers without correction when a
 // session opens, when nothing moves anyway.
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace mpos::rt {
@@ -84,14 +88,16 @@ class RsiSession {
   std::uint16_t port() const noexcept { return port_; }
 
  private:
-  // A candidate sequence: the packets that may open a session or restart one.
+  // A candidate sequence: the newest packets that may open a session or restart one.
+  static constexpr std::size_t kRunMax = 8;
   struct Run {
-    std::uint64_t last = 0;
-    std::uint64_t step = 0;
-    std::int64_t first_ns = 0;
-    int count = 0;  // packets in the run
-    int exact = 0;  // increments of exactly one step
+    std::array<std::uint64_t, kRunMax> ipoc{};
+    std::array<std::int64_t, kRunMax> at{};  // arrival
+    std::size_t count = 0;
+    std::size_t oldest = 0;  // the slot the next packet replaces once the run is full
     std::uint16_t port = 0;
+    std::uint64_t step = 0;    // once believed
+    std::uint64_t newest = 0;  // once believed
   };
 
   // Adds the packet to the run; true when the run is long enough to be believed.
