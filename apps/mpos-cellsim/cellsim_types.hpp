@@ -26,6 +26,7 @@ struct CellSimConfig {
   int local_port = 0;   // the controller's own UDP port (0: any free one)
   int cycle_ms = 4;     // 4 (IPO_FAST) or 12 (IPO); also the IPOC step
   std::uint64_t first_ipoc = 1000;
+  std::uint64_t net_seed = 1;          // for `net reorder`
   std::string sensor_type = "ImFree";  // the <Sen Type> expected (SENTYPE)
   int late_limit = 100;                // consecutive late answers that stop RSI; 0: never stop
   bool relative = true;  // RKorr adds to the held correction; false: it is the correction
@@ -40,11 +41,10 @@ struct CellSimConfig {
   std::string fault_tag;
   int pause_cycles = 15;  // RSI off during `home`
   PoseVector initial_part = PoseVector::Zero();
-  bool csv = false;            // produce CSV rows
-  int rt_priority = 0;         // SCHED_FIFO priority of the cycle thread; 0: normal
-  bool nan_as_text = false;    // a NaN sensor is sent as "nan" (else its tag is left out)
-  std::uint64_t net_seed = 1;  // for `net reorder`
-  MonitorLimits limits;        // the controller's own correction limits (0: not checked)
+  bool csv = false;          // produce CSV rows
+  bool nan_as_text = false;  // a NaN sensor is sent as "nan" (else its tag is left out)
+  int rt_priority = 0;       // SCHED_FIFO priority of the cycle thread; 0: normal
+  MonitorLimits limits;      // the controller's own correction limits (0: not checked)
   sim::SimulatedCellConfig cell;
 };
 

@@ -66,8 +66,7 @@ PacketOutcome RsiAnswerer::on_packet(const RobotInput& in, LinkCounters& counter
   if (in.tag_invalid != 0 || in.pose_invalid || in.delay_invalid) {
     bump(counters.bad_values);
   }
-  PacketVerdict v =
-      sequence_.judge(in.ipoc, in.source_port, in.arrival_ns, books_.max_missing(in));
+  PacketVerdict v = sequence_.judge(in.ipoc, in.source_port, in.arrival_ns, books_.max_missing(in));
   if (v.order == PacketOrder::kNext && silent_ && !books_.continues(v.missing, in)) {
     // Back after a silence, but its Delay.D does not count the packets in between as not
     // taken: the controller started RSI again. That is a new session, and it must open.

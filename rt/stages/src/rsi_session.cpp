@@ -68,13 +68,16 @@ bool RsiSession::extend_run(std::uint64_t ipoc, std::uint16_t port,
   for (std::size_t i = 1; i < run_.count; ++i) {
     step = std::gcd(step, sorted[i] - sorted[0]);
   }
+  if (step == 0) {
+    return false;  // cannot be: the run holds no IPOC twice
+  }
   int exact = 0;
   for (std::size_t i = 1; i < run_.count; ++i) {
     exact += sorted[i] - sorted[i - 1] == step ? 1 : 0;
   }
   const std::uint64_t span = (sorted[run_.count - 1] - sorted[0]) / step;
-  const auto [first, last] =
-      std::minmax_element(run_.at.begin(), run_.at.begin() + static_cast<std::ptrdiff_t>(run_.count));
+  const auto [first, last] = std::minmax_element(
+      run_.at.begin(), run_.at.begin() + static_cast<std::ptrdiff_t>(run_.count));
   if (exact < kRunPackets - 1 || 2 * run_.count < span + 1 || *last - *first < min_run_ns_) {
     return false;
   }

@@ -56,16 +56,16 @@ struct CorrectionCommand {
   std::uint64_t session = 0;               // which motion the offset belongs to; a new one restarts
   PoseVector offset = PoseVector::Zero();  // wanted total correction, mm and deg
   PoseVector delta_r = PoseVector::Zero();  // Δr = Jᵀ·Δs of this cycle, for telemetry
-  LoopState state = LoopState::kIdle;
-  FaultCode fault = FaultCode::kNone;
-  std::uint8_t fault_detail = 0;   // the signal or DOF index the fault names
-  std::uint64_t invalid_mask = 0;  // bit i: model signal i is invalid this cycle
-  std::uint8_t model_variant = 0;  // kFullModelVariant, 1 + i (without signal i), or the mask's
-  std::uint64_t ipoc = 0;          // of the newest robot packet when this was computed
-  // What the robot held before that packet's answer (the RSI stage's books), and whether the
-  // link lets it move.
+  // What the robot held before the answer to packet `ipoc` (the RSI stage's books), and
+  // whether the link lets it move.
   PoseVector robot_applied = PoseVector::Zero();
   LinkFault link_fault = LinkFault::kNone;
+  LoopState state = LoopState::kIdle;
+  FaultCode fault = FaultCode::kNone;
+  std::uint8_t fault_detail = 0;      // the signal or DOF index the fault names
+  std::uint64_t invalid_mask = 0;     // bit i: model signal i is invalid this cycle
+  std::uint8_t model_variant = 0;     // kFullModelVariant, 1 + i (without signal i), or the mask's
+  std::uint64_t ipoc = 0;             // of the newest robot packet when this was computed
   std::uint64_t trainings_done = 0;   // completed training motions since start
   std::uint32_t training_cycles = 0;  // cycles of the current or last training
   std::int64_t made_ns = 0;           // CLOCK_MONOTONIC when the compute stage made it

@@ -64,14 +64,14 @@ class RobotBooks {
   void taken() noexcept;
   void not_taken(std::uint64_t count) noexcept;
 
-  bool relative_;
-  bool holdon_;
   Digits applied_ = Digits::Zero();
   Digits pending_ = Digits::Zero();     // RKorr of the answer sent and not yet settled
   Digits last_taken_ = Digits::Zero();  // RKorr of the last answer taken (what HOLDON repeats)
+  std::int64_t last_delay_ = 0;
+  bool relative_;
+  bool holdon_;
   bool has_pending_ = false;
   bool has_delay_ = false;
-  std::int64_t last_delay_ = 0;
   BooksProblem problem_ = BooksProblem::kNone;
 };
 
