@@ -632,10 +632,6 @@ void CellLoop::send_packet(std::int64_t scheduled) {
   const std::int64_t rt = realtime_ns();
   p.due_rt_ns = rt + (scheduled + cycle_ns_ - mono);
   row.sent = true;
-  Stray stray;
-  if (n > 0 && net_.take_stray(stray)) {
-    send_stray(v, stray);
-  }
   const PacketFate fate = net_.next_packet();
   if (n > 0 && fate.lost) {
     ++counters_.lost;
@@ -661,6 +657,10 @@ void CellLoop::send_packet(std::int64_t scheduled) {
   } else {
     ++counters_.send_errors;
     row.sent = false;
+  }
+  Stray stray;
+  if (n > 0 && net_.take_stray(stray)) {
+    send_stray(v, stray);  // right behind the packet it copies
   }
   if (program_.state == ProgramState::kPositioning && cycle_count_ == program_start_cycle_) {
     program_start_rt_ns_ = p.on_wire ? p.sent_rt_ns : rt;

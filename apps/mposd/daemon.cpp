@@ -137,6 +137,7 @@ Daemon::Daemon(config::DaemonConfig cfg)
   pc.rsi.done_output = output_index(lc.output_tags, cfg_.robot.done_tag);
   pc.rsi.fault_output = output_index(lc.output_tags, cfg_.robot.fault_tag);
   pc.request_tag = output_index(cfg_.robot.input_tags, cfg_.robot.request_tag);
+  pc.rsi.request_input = pc.request_tag;
   pipeline_ = std::make_unique<rt::Pipeline>(pc, *link_, acquisition_);
 
   bool any_rsi = false;

@@ -59,7 +59,10 @@ class BooksSampler(threading.Thread):
             except Exception:  # mposd busy or restarting: the next sample will do
                 time.sleep(0.05)
                 continue
-            r = s["robot"]
+            r = s.get("robot")  # a daemon without books (the code before issue 9) has none
+            if r is None:
+                time.sleep(0.05)
+                continue
             self.samples.append((r["at_ipoc"], [r["applied"][d] for d in "XYZABC"],
                                  r["link_fault"], s["fault"]))
             time.sleep(0.03)
@@ -291,7 +294,7 @@ def reproductions(bin_dir, tmp, mode, port):
         st = cell.status()
         check(st["counters"]["silences"] == silences + 1 and st["robot_connected"],
               f"{label}: one silence, and back in the same session "
-              f"(resumed {st['counters']['resumed']})")
+              f"(resumed {st['counters'].get('resumed')})")
         # The robot back with its correction reset (RSI started again): nothing carries over.
         cell.cell("home")
         time.sleep(0.4)
@@ -306,16 +309,24 @@ def reproductions(bin_dir, tmp, mode, port):
         cell.cell("net", "stray", -4000, "same")
         time.sleep(0.1)
         check(cell.status()["counters"]["restarts"] == restarts, f"{label}: no restart from strays")
-        p = cell.position((12, 0, 0, 0, 0, 0), timeout_s=10)["program"]
+        # The part moves 12 mm while the robot still holds its 3 mm: positioned again from there
+        # (no new RSI session), the total may not pass 10 mm.
+        cell.cell("part", 12, 0, 0, 0, 0, 0)
+        cell.mpos("position", "--wait", check=False)
         held = cell.cell("status")["correction"]["X"]
-        check(p["state"] != "done" and abs(held) <= 10 + 1e-9,
-              f"{label}: a part 12 mm away is not 'done' ({p['state']}), the robot holds "
+        state = cell.status()["state"]
+        check(state != "done" and abs(held) <= 10 + 1e-9,
+              f"{label}: a part 12 mm away is not 'done' ({state}), the robot holds "
               f"{held:.4f} mm (max_offset_mm 10)")
         # Duplicates for 1.5 s while positioning: the books stay the robot's sum (checked below).
         cell.cell("net", "dup", 375)
         p = cell.position((-2, 2, 1, 0, 0, 0))["program"]
-        check(p["state"] == "done", f"{label}: positioned under 1.5 s of duplicates "
-              f"({p['state']})")
+        held = cell.cell("status")["correction"]
+        offset = cell.status()["offset"]
+        off = max(abs(held[d] - offset[d]) for d in "XYZ")
+        check(p["state"] == "done" and off <= 0.01,
+              f"{label}: positioned under 1.5 s of duplicates ({p['state']}); what mposd wants "
+              f"and what the robot holds differ by {off:.4f} mm")
         # One odd IPOC step (+1 from the robot's own port): the lost count stays right.
         lost = cell.status()["counters"]["lost_packets"]
         robot_lost = cell.cell("status")["counters"]["lost"]
@@ -338,9 +349,8 @@ def reproductions(bin_dir, tmp, mode, port):
         check(rs["counters"]["late"] - late <= 10 and not rs["stopped"],
               f"{label}: every NaN packet answered ({rs['counters']['late'] - late} late)")
         s4 = [s for s in st["signals"] if s["name"] == "s4"][0]["state"]
-        check(s4 == "not_finite" and st["counters"]["bad_value_packets"] > 0,
-              f"{label}: s4 is {s4}, {st['counters']['bad_value_packets']} packets with a bad "
-              "value")
+        bad = st["counters"].get("bad_value_packets", 0)
+        check(s4 == "not_finite" and bad > 0, f"{label}: s4 is {s4}, {bad} packets with a bad value")
         cell.cell("fault", "s4", "ok")
     finally:
         robot, mposd = finish(cell, sampler, label)

@@ -272,6 +272,7 @@ void Pipeline::compute_loop() noexcept {
       if (sample.new_session || sample.robot_lost) {
         compute_.link_reset(sample.link_session, sample.robot_lost, sample.applied);
         request_flag = false;  // a new session's first raised flag is a new request
+        compute_.note_request_flag(false);
       }
       if (sample.robot_lost) {
         continue;
@@ -285,6 +286,7 @@ void Pipeline::compute_loop() noexcept {
           compute_.request(high ? LoopRequest::kPosition : LoopRequest::kStop);
         }
         request_flag = high;
+        compute_.note_request_flag(high);
       }
     }
     while (requests_.try_pop(request)) {

@@ -158,9 +158,12 @@ void RsiAnswerer::answer(const RobotInput& in, const PacketOutcome& outcome,
       out.outputs[static_cast<std::size_t>(index)] = value;
     }
   };
+  const auto tag = static_cast<std::size_t>(p_.request_input);
+  const bool unseen_request = p_.request_input >= 0 && ((in.tag_mask >> tag) & 1U) != 0 &&
+                              in.tags[tag] >= 0.5 && !latest.request_flag;
   set(p_.status_output, static_cast<double>(latest.state));
-  set(p_.done_output, latest.state == LoopState::kDone ? 1.0 : 0.0);
-  set(p_.fault_output, latest.state == LoopState::kFault ? 1.0 : 0.0);
+  set(p_.done_output, latest.state == LoopState::kDone && !unseen_request ? 1.0 : 0.0);
+  set(p_.fault_output, latest.state == LoopState::kFault && !unseen_request ? 1.0 : 0.0);
 }
 
 bool RsiAnswerer::check_silence(std::int64_t now_ns, LinkCounters& counters) noexcept {

@@ -521,5 +521,23 @@ TEST(RsiAnswer, WritesStatusDoneAndFaultOutputs) {
   EXPECT_DOUBLE_EQ(l.out.outputs[2], 1.0);
 }
 
+TEST(RsiAnswer, ARequestTheLoopHasNotSeenYetIsAnsweredWithNeitherDoneNorFault) {
+  RsiParams p = params(true);
+  p.done_output = 0;
+  p.fault_output = 1;
+  p.request_input = 2;
+  Link l(p);
+  l.open();
+  RobotInput in = l.robot.next();
+  in.tag_mask = 1U << 2;
+  in.tags[2] = 1.0;  // the robot program asks for a new positioning
+  CorrectionCommand old = command(1, 0.0, LoopState::kFault);  // the last one's fault
+  l.send(in, old);
+  EXPECT_EQ(l.out.outputs[1], 0.0);
+  old.request_flag = true;  // the loop has taken the request, and faulted again
+  l.send(l.robot.next(), old);
+  EXPECT_EQ(l.out.outputs[1], 1.0);
+}
+
 }  // namespace
 }  // namespace mpos::rt

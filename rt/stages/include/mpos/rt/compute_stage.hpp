@@ -67,6 +67,9 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
                                 std::int64_t now_ns) noexcept;
 
   const CorrectionCommand& last() const noexcept { return cmd_; }
+  // The robot program's request flag as the pipeline last read it, carried in the commands so
+  // that the answer to a packet whose request has not reached this stage yet can tell.
+  void note_request_flag(bool high) noexcept { cmd_.request_flag = high; }
 
   // The training row the last step recorded, or nullptr.
   const TrainingSample* training_sample() const noexcept {

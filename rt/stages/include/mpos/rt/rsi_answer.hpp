@@ -47,6 +47,10 @@ struct RsiParams {
   int status_output = -1;  // indices into RobotOutput::outputs, −1 when not configured
   int done_output = -1;
   int fault_output = -1;
+  // Index among the input tags of the robot program's request flag (−1: none). While a packet
+  // raises it and the commands have not seen it raised yet, its answer says neither done nor
+  // fault: those belong to the motion before, and the program would end the new one on them.
+  int request_input = -1;
 };
 
 // Written by the RSI thread only; read anywhere (relaxed).
