@@ -117,21 +117,22 @@ Daemon::Daemon(config::DaemonConfig cfg)
   pc.acquisition_period_ns = static_cast<std::int64_t>(1e9 / cfg_.acquisition_hz);
   pc.rsi.cycle_ns = static_cast<std::int64_t>(cfg_.robot.cycle_ms) * 1'000'000;
   pc.rsi.relative = cfg_.robot.mode == config::CorrectionMode::kRelative;
-  pc.rsi.dof_mask = 0;
+  pc.rsi.limits.dof_mask = 0;
   for (Dof d : cfg_.robot.dofs) {
-    pc.rsi.dof_mask = static_cast<std::uint8_t>(pc.rsi.dof_mask | (1U << static_cast<unsigned>(d)));
+    pc.rsi.limits.dof_mask =
+        static_cast<std::uint8_t>(pc.rsi.limits.dof_mask | (1U << static_cast<unsigned>(d)));
   }
   pc.rsi.holdon = cfg_.robot.holdon;
   pc.rsi.robot_port = static_cast<std::uint16_t>(cfg_.robot.robot_port);
   // The RSI stage holds every limit again, as the robot will see it (answer_governor.hpp).
-  pc.rsi.max_step_mm = cfg_.limits.max_step_mm;
-  pc.rsi.max_step_deg = cfg_.limits.max_step_deg;
-  pc.rsi.max_speed_mm_s = cfg_.controller.max_speed_mm_s;
-  pc.rsi.max_speed_deg_s = cfg_.controller.max_speed_deg_s;
-  pc.rsi.max_rate_mm_s = cfg_.limits.max_rate_mm_s;
-  pc.rsi.max_rate_deg_s = cfg_.limits.max_rate_deg_s;
-  pc.rsi.max_offset_mm = cfg_.limits.max_offset_mm;
-  pc.rsi.max_offset_deg = cfg_.limits.max_offset_deg;
+  pc.rsi.limits.max_step_mm = cfg_.limits.max_step_mm;
+  pc.rsi.limits.max_step_deg = cfg_.limits.max_step_deg;
+  pc.rsi.limits.max_speed_mm_s = cfg_.controller.max_speed_mm_s;
+  pc.rsi.limits.max_speed_deg_s = cfg_.controller.max_speed_deg_s;
+  pc.rsi.limits.max_rate_mm_s = cfg_.limits.max_rate_mm_s;
+  pc.rsi.limits.max_rate_deg_s = cfg_.limits.max_rate_deg_s;
+  pc.rsi.limits.max_offset_mm = cfg_.limits.max_offset_mm;
+  pc.rsi.limits.max_offset_deg = cfg_.limits.max_offset_deg;
   pc.rsi.silence_cycles = cfg_.robot.silence_cycles;
   pc.rsi.status_output = output_index(lc.output_tags, cfg_.robot.status_tag);
   pc.rsi.done_output = output_index(lc.output_tags, cfg_.robot.done_tag);

@@ -4,21 +4,6 @@ namespace mpos::rt {
 
 namespace {
 
-GovernorLimits governor_limits(const RsiParams& p) {
-  GovernorLimits g;
-  g.resolution = p.resolution;
-  g.dof_mask = p.dof_mask;
-  g.max_step_mm = p.max_step_mm;
-  g.max_step_deg = p.max_step_deg;
-  g.max_speed_mm_s = p.max_speed_mm_s;
-  g.max_speed_deg_s = p.max_speed_deg_s;
-  g.max_rate_mm_s = p.max_rate_mm_s;
-  g.max_rate_deg_s = p.max_rate_deg_s;
-  g.max_offset_mm = p.max_offset_mm;
-  g.max_offset_deg = p.max_offset_deg;
-  return g;
-}
-
 bool moving(LoopState s) {
   return s == LoopState::kPositioning || s == LoopState::kTracking || s == LoopState::kTraining;
 }
@@ -33,7 +18,7 @@ RsiAnswerer::RsiAnswerer(const RsiParams& params) noexcept
                 params.cycle_ns),
       books_(params.relative, params.holdon),
       period_(params.cycle_ns),
-      governor_(governor_limits(params)) {}
+      governor_(params.limits) {}
 
 LinkFault RsiAnswerer::fault() const noexcept {
   switch (books_.problem()) {

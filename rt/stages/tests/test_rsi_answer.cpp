@@ -20,8 +20,8 @@ RsiParams params(bool relative) {
   RsiParams p;
   p.cycle_ns = 4'000'000;
   p.relative = relative;
-  p.max_speed_mm_s = 1000.0;  // 4 mm per cycle: the step limit is what paces, unless set
-  p.max_rate_mm_s = 1e6;
+  p.limits.max_speed_mm_s = 1000.0;  // 4 mm per cycle: the step limit is what paces, unless set
+  p.limits.max_rate_mm_s = 1e6;
   return p;
 }
 
@@ -146,14 +146,14 @@ TEST(RsiAnswer, SendsWholeWireDigitsAndTheRobotSumStaysWithinHalfADigit) {
 
 TEST(RsiAnswer, PacesABacklogAtTheStepLimitAndTheSpeedLimit) {
   RsiParams p = params(true);
-  p.max_step_mm = 0.5;
+  p.limits.max_step_mm = 0.5;
   Link l(p);
   l.open();
   l.exchange(command(1, 0.8));
   EXPECT_DOUBLE_EQ(l.out.correction[0], 0.5);
   l.exchange(command(1, 0.8));
   EXPECT_NEAR(l.out.correction[0], 0.3, 1e-12);  // the rest follows, nothing is lost
-  p.max_speed_mm_s = 10.0;                       // 0.04 mm per 4 ms packet
+  p.limits.max_speed_mm_s = 10.0;                // 0.04 mm per 4 ms packet
   Link slow(p);
   slow.open();
   for (int i = 0; i < 5; ++i) {
@@ -164,8 +164,8 @@ TEST(RsiAnswer, PacesABacklogAtTheStepLimitAndTheSpeedLimit) {
 
 TEST(RsiAnswer, NeverHoldsMoreThanTheOffsetLimitNorMovesMoreThanTheRateInASecond) {
   RsiParams p = params(false);
-  p.max_offset_mm = 1.0;
-  p.max_rate_mm_s = 2.0;
+  p.limits.max_offset_mm = 1.0;
+  p.limits.max_rate_mm_s = 2.0;
   Link l(p);
   l.open();
   for (int i = 0; i < 10; ++i) {
@@ -183,7 +183,7 @@ TEST(RsiAnswer, NeverHoldsMoreThanTheOffsetLimitNorMovesMoreThanTheRateInASecond
 
 TEST(RsiAnswer, UndrivenDofsAndOtherSessionsAndStoppedMotionSendNothing) {
   RsiParams p = params(true);
-  p.dof_mask = 0x02;  // Y only
+  p.limits.dof_mask = 0x02;  // Y only
   Link l(p);
   l.open();
   l.exchange(command(1, 0.2));
@@ -229,7 +229,7 @@ TEST(RsiAnswer, AConfiguredRobotPortIsTheOnlyOne) {
 TEST(RsiAnswer, ALoneStrayWithAnOldIpocFromTheRobotsPortIsNoRestart) {
   for (const bool relative : {true, false}) {
     RsiParams p = params(relative);
-    p.max_offset_mm = 10.0;
+    p.limits.max_offset_mm = 10.0;
     Link l(p);
     l.open();
     for (int i = 0; i < 10; ++i) {
@@ -429,7 +429,7 @@ TEST(RsiAnswer, ARobotBackAfterASilenceInTheSameSessionKeepsItsBooks) {
 // Issue 9: after late answers or a silence the robot saw single steps of 1.16–2.06 mm.
 TEST(RsiAnswer, AbsoluteModePacesFromWhatTheRobotHoldsAfterALateAnswer) {
   RsiParams p = params(false);
-  p.max_step_mm = 0.5;
+  p.limits.max_step_mm = 0.5;
   Link l(p);
   l.open();
   for (int i = 0; i < 20; ++i) {
@@ -466,7 +466,7 @@ TEST(RsiAnswer, RelativeModeSendsAgainWhatTheRobotDidNotTake) {
 TEST(RsiAnswer, ARobotFasterThanConfiguredIsFoundOutAndNeverDrivenTooFast) {
   RsiParams p = params(true);
   p.cycle_ns = 12'000'000;
-  p.max_speed_mm_s = 10.0;
+  p.limits.max_speed_mm_s = 10.0;
   RsiAnswerer a(p);
   FakeController robot(true, false, 4'000'000);
   LinkCounters n;

@@ -23,8 +23,8 @@
 namespace mpos::rt {
 
 struct GovernorLimits {
-  double resolution = 1e-4;  // mm or deg per wire digit
-  std::uint8_t dof_mask = 0x07;
+  double resolution = 1e-4;      // mm or deg per wire digit
+  std::uint8_t dof_mask = 0x07;  // bit d: DOF d is driven (X = bit 0 … C = bit 5)
   double max_step_mm = 0.5;
   double max_step_deg = 0.05;
   double max_speed_mm_s = 10.0;

@@ -31,19 +31,11 @@ struct RsiParams {
   bool relative = true;          // RSI relative mode: each RKorr adds to the robot's offset
   bool holdon = false;           // the RKorr channel's HOLDON in the robot's RSI config
   std::uint16_t robot_port = 0;  // the controller's UDP port; 0: learned per session
-  std::uint8_t dof_mask = 0x07;  // bit d: DOF d is driven (X=bit 0 … C=bit 5); others send 0
-  double max_step_mm = 0.5;      // limits as the robot must see them (answer_governor.hpp)
-  double max_step_deg = 0.05;
-  double max_speed_mm_s = 10.0;
-  double max_speed_deg_s = 1.0;
-  double max_rate_mm_s = 25.0;
-  double max_rate_deg_s = 2.5;
-  double max_offset_mm = 10.0;
-  double max_offset_deg = 2.0;
   int silence_cycles = 10;
-  // What one RKorr digit is worth on the wire (4 decimals). Corrections are sent in whole
-  // digits, so the robot's sum is exactly what the books hold.
-  double resolution = 1e-4;
+  // The limits as the robot must see them, which DOFs are driven (others send 0) and what one
+  // RKorr digit is worth (4 decimals: corrections go in whole digits, so the robot's sum is
+  // exactly what the books hold).
+  GovernorLimits limits;
   int status_output = -1;  // indices into RobotOutput::outputs, −1 when not configured
   int done_output = -1;
   int fault_output = -1;
