@@ -53,21 +53,11 @@ void RobotBooks::not_taken(std::uint64_t count) noexcept {
   }
 }
 
-std::int64_t RobotBooks::max_missing(const RobotInput& in) const noexcept {
+std::int64_t RobotBooks::delay_rise(const RobotInput& in) const noexcept {
   if (!in.has_delay || !has_delay_) {
     return RsiSession::kAnyMissing;
   }
-  const std::int64_t rise = in.delay - last_delay_;
-  return rise < 0 ? -1 : rise;
-}
-
-bool RobotBooks::continues(std::uint64_t missing, const RobotInput& in) const noexcept {
-  if (!in.has_delay || !has_delay_) {
-    return false;
-  }
-  const std::int64_t rise = in.delay - last_delay_;
-  const auto lost = static_cast<std::int64_t>(missing);
-  return rise == lost || rise == lost + 1;
+  return in.delay - last_delay_;
 }
 
 void RobotBooks::settle(std::uint64_t missing, const RobotInput& in) noexcept {

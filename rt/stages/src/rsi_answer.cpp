@@ -51,13 +51,16 @@ PacketOutcome RsiAnswerer::on_packet(const RobotInput& in, LinkCounters& counter
   if (in.tag_invalid != 0 || in.pose_invalid || in.delay_invalid) {
     bump(counters.bad_values);
   }
-  PacketVerdict v = sequence_.judge(in.ipoc, in.source_port, in.arrival_ns, books_.max_missing(in));
-  if (v.order == PacketOrder::kNext && silent_ && !books_.continues(v.missing, in)) {
-    // Back after a silence, but its Delay.D does not count the packets in between as not
-    // taken: the controller started RSI again. That is a new session, and it must open.
-    sequence_.close();
-    v = sequence_.judge(in.ipoc, in.source_port, in.arrival_ns);
-  }
+  // How many packets can have been lost before this one, by the robot's own count: Delay.D
+  // rose by one for each (they were never answered), and by one more if the last answer was
+  // not taken either. After a silence only a packet that agrees continues the session; any
+  // other (a stray, the controller starting RSI again) can only make a new one, through a run.
+  const std::int64_t rise = books_.delay_rise(in);
+  const bool known = rise != RsiSession::kAnyMissing;
+  const std::int64_t max_missing = !known ? RsiSession::kAnyMissing : rise < 0 ? -1 : rise;
+  const std::int64_t min_missing = !silent_ ? 0 : !known ? RsiSession::kAnyMissing : rise - 1;
+  const PacketVerdict v =
+      sequence_.judge(in.ipoc, in.source_port, in.arrival_ns, min_missing, max_missing);
   out.order = v.order;
   out.answer = v.order != PacketOrder::kForeign;
   switch (v.order) {

@@ -105,7 +105,7 @@ void RsiSession::open_from_run() noexcept {
 }
 
 PacketVerdict RsiSession::judge(std::uint64_t ipoc, std::uint16_t port, std::int64_t received_ns,
-                                std::int64_t max_missing) noexcept {
+                                std::int64_t min_missing, std::int64_t max_missing) noexcept {
   if (robot_port_ != 0 && port != robot_port_) {
     return {PacketOrder::kForeign, 0};
   }
@@ -126,18 +126,19 @@ PacketVerdict RsiSession::judge(std::uint64_t ipoc, std::uint16_t port, std::int
     }
     return {PacketOrder::kOpening, 0};
   }
-  return judge_in_session(ipoc, port, received_ns, max_missing);
+  return judge_in_session(ipoc, port, received_ns, min_missing, max_missing);
 }
 
 PacketVerdict RsiSession::judge_in_session(std::uint64_t ipoc, std::uint16_t port,
-                                           std::int64_t received_ns,
+                                           std::int64_t received_ns, std::int64_t min_missing,
                                            std::int64_t max_missing) noexcept {
   if (ipoc == newest_) {
     return {PacketOrder::kDuplicate, 0};
   }
   if (ipoc > newest_ && (ipoc - newest_) % step_ == 0) {
     const std::uint64_t k = (ipoc - newest_) / step_;
-    const bool explained = max_missing >= 0 && k - 1 <= static_cast<std::uint64_t>(max_missing);
+    const auto lost = static_cast<std::int64_t>(std::min<std::uint64_t>(k - 1, INT64_MAX));
+    const bool explained = lost >= min_missing && lost <= max_missing;
     if ((k <= max_forward_ || silent_) && explained) {
       seen_ = (k >= kWindow ? 0 : seen_ << k) | 1U;
       span_ = k >= kWindow || span_ + k >= kWindow ? kWindow : span_ + k;

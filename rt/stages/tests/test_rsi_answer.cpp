@@ -426,6 +426,31 @@ TEST(RsiAnswer, ARobotBackAfterASilenceInTheSameSessionKeepsItsBooks) {
   }
 }
 
+// Seen in the hostile-network test (12 ms, relative, seed 2301): one stray copy arriving while
+// the robot was silent made mposd take the robot for a new session, and its books fell to 0
+// while the robot, still in its session, held 2.8 mm.
+TEST(RsiAnswer, AStrayDuringASilenceDoesNotEndTheSession) {
+  Link l(params(true));
+  l.open();
+  for (int i = 0; i < 10; ++i) {
+    l.exchange(command(1, 3.0));
+  }
+  const RobotInput last = l.last_in;
+  for (int i = 0; i < 30; ++i) {
+    l.robot.lose();
+  }
+  ASSERT_TRUE(l.answerer.check_silence(l.robot.now_ns(), l.counters));
+  RobotInput stray = l.robot.next();  // a copy of a packet lost on the way, with an old IPOC
+  l.robot.miss();
+  stray.ipoc = last.ipoc + 4;
+  EXPECT_EQ(l.answerer.on_packet(stray, l.counters).order, PacketOrder::kOutOfSequence);
+  const PacketOutcome o = l.exchange(command(1, 3.0, LoopState::kFault));
+  EXPECT_TRUE(o.resumed);
+  EXPECT_EQ(l.answerer.session(), 1U);
+  EXPECT_TRUE(l.books_match());
+  EXPECT_NEAR(l.held_mm(), 3.0, 1e-12);
+}
+
 // Issue 9: after late answers or a silence the robot saw single steps of 1.16–2.06 mm.
 TEST(RsiAnswer, AbsoluteModePacesFromWhatTheRobotHoldsAfterALateAnswer) {
   RsiParams p = params(false);

@@ -42,13 +42,11 @@ class RobotBooks {
   // The next packet of the session came, `missing` lost before it: settles the answer still
   // pending and the lost packets, from the packet's Delay.D.
   void settle(std::uint64_t missing, const RobotInput& in) noexcept;
-  // After a silence: does `in`, `missing` packets on, continue the session, i.e. did the
-  // controller count every one of them as an answer not taken? (A controller that stopped RSI
-  // and started it again sent nothing in between.)
-  bool continues(std::uint64_t missing, const RobotInput& in) const noexcept;
-  // How many packets can have been lost before `in`: by how much its Delay.D rose since the
-  // last packet settled (−1 when it fell; RsiSession::kAnyMissing when either carried none).
-  std::int64_t max_missing(const RobotInput& in) const noexcept;
+  // By how much `in`'s Delay.D rose since the last packet settled (negative when it fell;
+  // RsiSession::kAnyMissing when either carried none). A packet that continues the session
+  // k − 1 packets on shows a rise of k − 1 or k; after a silence that is how a robot still in
+  // its session is told from one that started RSI again (it sent nothing in between).
+  std::int64_t delay_rise(const RobotInput& in) const noexcept;
   // The answer just sent: its RKorr, in digits (relative: the increment; absolute: the value).
   void sent(const Digits& rkorr) noexcept;
 

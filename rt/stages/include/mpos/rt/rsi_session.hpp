@@ -67,19 +67,20 @@ class RsiSession {
         max_forward_(max_forward),
         min_run_ns_((kRunPackets - 1) * cycle_ns / 2) {}
 
-  // max_missing: how many packets can have been lost before this one, as far as the caller
-  // knows (robot_books.hpp: by how much Delay.D rose; −1 when it fell). A jump forward past it
-  // is out of sequence: a copy of the robot's packet with a future IPOC carries the robot's
-  // own Delay.D, which cannot have counted the packets it skips.
+  // [min_missing, max_missing]: how many packets can have been lost before this one, as far as
+  // the caller knows (rsi_answer.cpp: from how much Delay.D rose). A jump forward outside it is
+  // out of sequence: a copy of the robot's packet with a future IPOC carries the robot's own
+  // Delay.D, which cannot have counted the packets it skips.
   PacketVerdict judge(std::uint64_t ipoc, std::uint16_t port, std::int64_t received_ns,
+                      std::int64_t min_missing = 0,
                       std::int64_t max_missing = kAnyMissing) noexcept;
   static constexpr std::int64_t kAnyMissing = INT64_MAX;
 
   // The session ended (silence, or the robot came back with a new one): the next packets must
   // open a new session.
   void close() noexcept;
-  // While the robot is silent any forward jump of whole steps is kNext: whether it continues
-  // the session is for the caller to decide (robot_books.hpp: by Delay.D).
+  // While the robot is silent any forward jump of whole steps within [min_missing, max_missing]
+  // is kNext: the caller says by Delay.D whether it continues the session.
   void set_silent(bool silent) noexcept { silent_ = silent; }
 
   bool open() const noexcept { return open_; }
@@ -104,7 +105,7 @@ class RsiSession {
   bool extend_run(std::uint64_t ipoc, std::uint16_t port, std::int64_t received_ns) noexcept;
   void open_from_run() noexcept;
   PacketVerdict judge_in_session(std::uint64_t ipoc, std::uint16_t port, std::int64_t received_ns,
-                                 std::int64_t max_missing) noexcept;
+                                 std::int64_t min_missing, std::int64_t max_missing) noexcept;
 
   std::uint16_t robot_port_;
   std::uint64_t max_forward_;
