@@ -78,7 +78,10 @@ bool RsiSession::extend_run(std::uint64_t ipoc, std::uint16_t port,
   const std::uint64_t span = (sorted[run_.count - 1] - sorted[0]) / step;
   const auto [first, last] = std::minmax_element(
       run_.at.begin(), run_.at.begin() + static_cast<std::ptrdiff_t>(run_.count));
-  if (exact < kRunPackets - 1 || 2 * run_.count < span + 1 || *last - *first < min_run_ns_) {
+  // It opens on its newest packet, never on one overtaken on the way: the session goes on from
+  // the packet it opened on (its answer, its Delay.D).
+  if (exact < kRunPackets - 1 || 2 * run_.count < span + 1 || *last - *first < min_run_ns_ ||
+      ipoc != sorted[run_.count - 1]) {
     return false;
   }
   run_.step = step;

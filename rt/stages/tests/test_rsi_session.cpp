@@ -34,6 +34,7 @@ TEST(RsiSession, EveryOtherPacketOvertakenStillGivesTheStepOfOneCycle) {
   }
   ASSERT_TRUE(s.open());
   EXPECT_EQ(s.step(), 12U);
+  EXPECT_EQ(s.newest(), 1084U);  // opened on its newest packet, not on 1072 that came after it
   EXPECT_EQ(s.judge(1096, 7, t += kCycle).order, PacketOrder::kNext);
 }
 
