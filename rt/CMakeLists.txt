@@ -15,6 +15,7 @@ if(MPOS_BUILD_TESTS)
     tests/test_periodic_timer.cpp
     tests/test_latency_stats.cpp
     tests/test_rt_setup.cpp
+    tests/test_window_sum.cpp
     LIBS mpos_rt)
   # ThreadSanitizer runs the threaded tests 5-15x slower: they use fewer items then.
   if(MPOS_TSAN)

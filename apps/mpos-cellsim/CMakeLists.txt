@@ -12,7 +12,8 @@ add_library(mpos_cellsim_core STATIC
   status_json.cpp)
 target_include_directories(mpos_cellsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mpos_cellsim_core
-  PUBLIC mpos_sim mpos_rsi mpos_net mpos_udp mpos_hal nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC mpos_sim mpos_rsi mpos_net mpos_udp mpos_hal mpos_rt nlohmann_json::nlohmann_json
+         Threads::Threads
   PRIVATE mpos_warnings)
 
 add_executable(mpos-cellsim main.cpp)

@@ -52,19 +52,9 @@ void RobotMonitor::judge(Violation kind, bool rotation, double value, double lim
 void RobotMonitor::taken(const PoseVector& before, const PoseVector& after, std::uint64_t ipoc,
                          std::int64_t now_ns) {
   const PoseVector step = (after - before).cwiseAbs();
-  while (count_ > 0) {
-    const std::size_t oldest = (head_ + kWindow - count_) % kWindow;
-    if (now_ns - recent_at_[oldest] < 1'000'000'000 && count_ < kWindow) {
-      break;
-    }
-    recent_sum_ -= recent_[oldest];
-    --count_;
-  }
-  recent_[head_] = step;
-  recent_at_[head_] = now_ns;
-  recent_sum_ += step;
-  head_ = (head_ + 1) % kWindow;
-  ++count_;
+  recent_.forget_before(now_ns);
+  recent_.add(step, now_ns);
+  const PoseVector& second = recent_.sum();
   const double trans_step = step.head<3>().maxCoeff();
   const double rot_step = step.tail<3>().maxCoeff();
   judge(Violation::kStep, false, trans_step, limits_.step_mm, ipoc);
@@ -72,8 +62,8 @@ void RobotMonitor::taken(const PoseVector& before, const PoseVector& after, std:
   // Speed over the robot's own cycle: limit·cycle is what one answer may add.
   judge(Violation::kSpeed, false, trans_step / cycle_s_, limits_.speed_mm_s, ipoc);
   judge(Violation::kSpeed, true, rot_step / cycle_s_, limits_.speed_deg_s, ipoc);
-  judge(Violation::kRate, false, recent_sum_.head<3>().maxCoeff(), limits_.rate_mm_s, ipoc);
-  judge(Violation::kRate, true, recent_sum_.tail<3>().maxCoeff(), limits_.rate_deg_s, ipoc);
+  judge(Violation::kRate, false, second.head<3>().maxCoeff(), limits_.rate_mm_s, ipoc);
+  judge(Violation::kRate, true, second.tail<3>().maxCoeff(), limits_.rate_deg_s, ipoc);
   judge(Violation::kOffset, false, after.head<3>().cwiseAbs().maxCoeff(), limits_.offset_mm, ipoc);
   judge(Violation::kOffset, true, after.tail<3>().cwiseAbs().maxCoeff(), limits_.offset_deg, ipoc);
 }

@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "mpos/hal/pose.hpp"
+#include "mpos/rt/window_sum.hpp"
 
 namespace mpos::cellsim {
 
@@ -59,11 +60,7 @@ class RobotMonitor {
   MonitorLimits limits_;
   double cycle_s_;
   MonitorReport report_;
-  std::array<PoseVector, kWindow> recent_{};
-  std::array<std::int64_t, kWindow> recent_at_{};
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
-  PoseVector recent_sum_ = PoseVector::Zero();
+  rt::WindowSum<PoseVector, kWindow> recent_{1'000'000'000};  // |change| of each answer taken
 };
 
 }  // namespace mpos::cellsim

@@ -7,8 +7,6 @@ namespace mpos::rt {
 
 namespace {
 
-constexpr std::int64_t kSecondNs = 1'000'000'000;
-
 // Whole digits within `value`: a limit of 0.5 mm is 5000 digits, not 4999 by rounding error.
 std::int64_t digits_within(double value, double resolution) {
   return static_cast<std::int64_t>(std::floor(value / resolution + 1e-6));
@@ -43,21 +41,10 @@ Digits AnswerGovernor::to_digits(const PoseVector& v) const noexcept {
   return out;
 }
 
-void AnswerGovernor::forget_before(std::int64_t now_ns) noexcept {
-  while (count_ > 0) {
-    const std::size_t oldest = (head_ + kRateWindow - count_) % kRateWindow;
-    if (now_ns - recent_at_[oldest] < kSecondNs) {
-      return;
-    }
-    recent_sum_ -= recent_[oldest];
-    --count_;
-  }
-}
-
 Digits AnswerGovernor::next(const Digits& held, const PoseVector& target, std::int64_t period_ns,
                             std::int64_t now_ns) noexcept {
-  forget_before(now_ns);
-  if (count_ == kRateWindow) {
+  recent_.forget_before(now_ns);
+  if (recent_.full()) {
     return held;  // a second's worth of answers and more: the robot sends faster than allowed
   }
   const double seconds = static_cast<double>(period_ns) * 1e-9;
@@ -71,18 +58,14 @@ Digits AnswerGovernor::next(const Digits& held, const PoseVector& target, std::i
     const std::int64_t speed_cap = digits_within(
         (rot ? limits_.max_speed_deg_s : limits_.max_speed_mm_s) * seconds, limits_.resolution);
     const std::int64_t cap = std::max<std::int64_t>(
-        0, std::min({step_cap_[d], speed_cap, rate_cap_[d] - recent_sum_[d]}));
+        0, std::min({step_cap_[d], speed_cap, rate_cap_[d] - recent_.sum()[d]}));
     const std::int64_t wanted = std::clamp<std::int64_t>(
         std::llround(target[d] / limits_.resolution), -offset_cap_[d], offset_cap_[d]);
     const std::int64_t step = std::clamp(wanted - held[d], -cap, cap);
     next[d] = held[d] + step;
     moved[d] = step < 0 ? -step : step;
   }
-  recent_[head_] = moved;
-  recent_at_[head_] = now_ns;
-  recent_sum_ += moved;
-  head_ = (head_ + 1) % kRateWindow;
-  ++count_;
+  recent_.add(moved, now_ns);
   return next;
 }
 

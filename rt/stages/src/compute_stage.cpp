@@ -164,18 +164,10 @@ bool ComputeStage::converged(const ActiveModel& model) noexcept {
 
 bool ComputeStage::within_rate(const PoseVector& inc, const LoopParams& p, std::int64_t now,
                                std::size_t& dof) noexcept {
-  // Forget what is older than a second (or would overflow the window).
-  while (recent_count_ > 0) {
-    const std::size_t oldest = (recent_head_ + kRateWindow - recent_count_) % kRateWindow;
-    if (now - recent_at_[oldest] < 1'000'000'000 && recent_count_ < kRateWindow) {
-      break;
-    }
-    recent_sum_ -= recent_[oldest];
-    --recent_count_;
-  }
+  recent_.forget_before(now);
   for (Eigen::Index d = 0; d < 6; ++d) {
     const double cap = d >= kRotation ? p.max_rate_deg_s : p.max_rate_mm_s;
-    if (recent_sum_[d] + std::abs(inc[d]) > cap) {
+    if (recent_.sum()[d] + std::abs(inc[d]) > cap) {
       dof = static_cast<std::size_t>(d);
       return false;
     }
@@ -205,11 +197,7 @@ bool ComputeStage::apply(const PoseVector& inc, const LoopParams& p, std::int64_
     fault(FaultCode::kRateLimit, rate_dof);
     return false;
   }
-  recent_[recent_head_] = inc.cwiseAbs();
-  recent_at_[recent_head_] = now_ns;
-  recent_sum_ += recent_[recent_head_];
-  recent_head_ = (recent_head_ + 1) % kRateWindow;
-  ++recent_count_;
+  recent_.add(inc.cwiseAbs(), now_ns);
   cmd_.offset += inc;
   return true;
 }

@@ -19,6 +19,7 @@
 
 #include "mpos/hal/pose.hpp"
 #include "mpos/rt/robot_books.hpp"
+#include "mpos/rt/window_sum.hpp"
 
 namespace mpos::rt {
 
@@ -53,17 +54,11 @@ class AnswerGovernor {
   Digits to_digits(const PoseVector& v) const noexcept;  // nearest digit
 
  private:
-  void forget_before(std::int64_t now_ns) noexcept;
-
   GovernorLimits limits_;
   Digits step_cap_;
   Digits offset_cap_;
   Digits rate_cap_;
-  std::array<Digits, kRateWindow> recent_{};
-  std::array<std::int64_t, kRateWindow> recent_at_{};
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
-  Digits recent_sum_ = Digits::Zero();
+  WindowSum<Digits, kRateWindow> recent_{1'000'000'000};  // |change| of every answer sent
 };
 
 }  // namespace mpos::rt

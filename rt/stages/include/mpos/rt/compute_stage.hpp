@@ -13,6 +13,7 @@
 #include "mpos/rt/active_model.hpp"
 #include "mpos/rt/controller.hpp"
 #include "mpos/rt/correction.hpp"
+#include "mpos/rt/window_sum.hpp"
 
 namespace mpos::rt {
 
@@ -89,13 +90,9 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
   bool within_rate(const PoseVector& inc, const LoopParams& p, std::int64_t now,
                    std::size_t& dof) noexcept;
 
-  // The correction of the last second, per DOF: increments in a ring of cycles and their sum.
+  // The correction of the last second, per DOF: |increments| over a ring of cycles.
   static constexpr std::size_t kRateWindow = 1024;  // ≥ one second of 1 ms cycles
-  std::array<PoseVector, kRateWindow> recent_{};
-  std::array<std::int64_t, kRateWindow> recent_at_{};
-  std::size_t recent_head_ = 0;  // next slot to write
-  std::size_t recent_count_ = 0;
-  PoseVector recent_sum_ = PoseVector::Zero();  // of |increment| over the window
+  WindowSum<PoseVector, kRateWindow> recent_{1'000'000'000};
 
   // Δr over the hold time, for the stop criterion: its mean must be within tolerance.
   std::array<PoseVector, kRateWindow> held_{};
