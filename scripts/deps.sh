@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages mpos builds and tests with, if any is missing. Needs root.
 set -euo pipefail
 packages=(
-  cmake make g++ pkg-config git python3
+  cmake ninja-build ccache make g++ pkg-config git python3
   libeigen3-dev libcli11-dev nlohmann-json3-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev liblapacke-dev
   clang-format clang-tidy clang libclang-rt-14-dev
