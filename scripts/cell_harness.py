@@ -6,7 +6,11 @@ Only the standard library: the tools talk through their command lines and contro
 import json
 import os
 import subprocess
+import sys
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "support"))
+from test_lease import lease_domain, lease_ports  # noqa: E402
 
 
 class CellError(RuntimeError):
@@ -14,7 +18,7 @@ class CellError(RuntimeError):
 
 
 class Cell:
-    def __init__(self, bin_dir, tmp, cycle_ms=12, mode="relative", port=49500, seed=1,
+    def __init__(self, bin_dir, tmp, cycle_ms=12, mode="relative", seed=1,
                  training_dofs=("X", "Y", "Z", "A"), controller="predictive", extra_yaml="",
                  cellsim_args=(), telemetry=None, sensors="rsi", training_range_mm=5,
                  robot_cycle_ms=None):
@@ -25,7 +29,11 @@ class Cell:
         self.robot_cycle_ms = robot_cycle_ms or cycle_ms
         self.training_range_mm = training_range_mm
         self.mode = mode
-        self.port = port
+        # Ports and the DDS domain are leased free at run time (tests/support/test_lease.py), so
+        # two runs on one machine never meet; the leases live as long as this object.
+        self._ports = lease_ports(2)
+        self._domain = lease_domain()
+        self.port = self._ports.value
         self.seed = seed
         self.training_dofs = list(training_dofs)
         self.controller = controller
@@ -33,12 +41,12 @@ class Cell:
         self.cellsim_args = list(cellsim_args)
         # rsi: the sensor values come as RSI tags in <Rob>; udp: as the MPSG stream.
         self.sensors = sensors
-        self.udp_port = port + 1000
+        self.udp_port = self.port + 1
         if sensors == "udp":
             self.cellsim_args += ["--sensors", "udp", "--udp-target",
                                   f"127.0.0.1:{self.udp_port}", "--sensor-hz", "250"]
         # Each cell its own DDS domain, on loopback.
-        self.domain = 100 + port % 100
+        self.domain = self._domain.value
         self.telemetry = telemetry if telemetry is not None else f"{{domain_id: {self.domain}}}"
         self.cell_sock = os.path.join(tmp, "cell.sock")
         self.mposd_sock = os.path.join(tmp, "mposd.sock")

@@ -5,7 +5,20 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
-bash scripts/build.sh build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+echo "=== Building mpos, mposd and mpos-cellsim in build/ (the first time takes minutes) ==="
+# Ninja's progress folded to a line per tenth of the build; the whole log is build-demo.log.
+set +e
+bash scripts/build.sh build -DCMAKE_BUILD_TYPE=RelWithDebInfo --target mpos mposd mpos-cellsim \
+  2>&1 | tee build-demo.log | awk -F'[][/]' '/^\[[0-9]+\/[0-9]+\]/ {
+    p = int(10 * $2 / $3); if (p != last) { printf "  built %d of %d steps\n", $2, $3; last = p } }
+    { fflush() }'
+built=${PIPESTATUS[0]}
+set -e
+if [ "$built" -ne 0 ]; then
+  tail -40 build-demo.log
+  echo "demo: the build failed (the whole log: build-demo.log)"
+  exit 1
+fi
 echo "=== Training on X, Y, Z (paper eqs. 10 and 16) ==="
 build/bin/mpos solve --trace training/examples/xyz.trace.csv --out build/xyz.model.json
 echo

@@ -49,7 +49,7 @@ def main():
     line("Training X, Y, Z and A (rotation about Z) through RSI at 12 ms (paper 4.2)")
     tmp = os.path.join(out, "xyza")
     os.makedirs(tmp)
-    cell = Cell(bin_dir, tmp, cycle_ms=12, port=49260)
+    cell = Cell(bin_dir, tmp, cycle_ms=12)
     cell.start()
     try:
         result, t = cell.train()
@@ -74,7 +74,7 @@ def main():
     line("Sensor failure: X, Y, Z from four signals (one spare), 4 ms, absolute mode")
     tmp = os.path.join(out, "xyz")
     os.makedirs(tmp)
-    cell = Cell(bin_dir, tmp, cycle_ms=4, mode="absolute", port=49261,
+    cell = Cell(bin_dir, tmp, cycle_ms=4, mode="absolute",
                 training_dofs=("X", "Y", "Z"))
     cell.start()
     try:

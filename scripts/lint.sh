@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Style and static analysis over the tree: clang-format (no diff allowed) and clang-tidy with
-# .clang-tidy's checks on the production sources. Needs a configured build tree for the
-# compile database. Usage: scripts/lint.sh [build-dir]
+# .clang-tidy's checks on every production translation unit, once each; a unit whose inputs have
+# not changed since a clean check is not checked again (scripts/tidy_cached.py). Needs a built
+# tree for the compile database and Ninja's header lists. Usage: scripts/lint.sh [build-dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -10,12 +11,8 @@ mapfile -t sources < <(git ls-files --cached --others --exclude-standard -- '*.c
 echo "lint: clang-format on ${#sources[@]} files"
 clang-format --dry-run --Werror "${sources[@]}"
 
+# Benchmarks are not in this tree: scripts/bench.sh builds and checks them.
 mapfile -t units < <(printf '%s\n' "${sources[@]}" | grep -E '^(hal|rt|drivers|training|telemetry|apps)/' |
-  grep -v '/tests/' | grep '\.cpp$')
-echo "lint: clang-tidy on ${#units[@]} translation units"
-run-clang-tidy -quiet -p "$build" -j "$(nproc)" "${units[@]/#/$PWD/}" >"$build/clang-tidy.log" 2>&1 || {
-  grep -E 'error:|warning:' -A3 "$build/clang-tidy.log" | head -100
-  echo "lint: clang-tidy found problems (full log: $build/clang-tidy.log)"
-  exit 1
-}
+  grep -vE '/(tests|bench)/' | grep '\.cpp$')
+python3 scripts/tidy_cached.py "$build" "${units[@]}"
 echo "lint: clean"

@@ -1,42 +1,79 @@
 #!/usr/bin/env bash
-# Everything CI checks: sets up, builds with warnings as errors, runs every test, lints, then
-# builds and runs the tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Everything CI checks (what .ci/run calls): sets up, builds with warnings as errors, runs every
+# test, lints, builds and runs the unit, codec, telemetry and pipeline tests again under
+# AddressSanitizer + UndefinedBehaviorSanitizer and the RT core under ThreadSanitizer, replays
+# and fuzzes the RSI parser. Prints each stage's seconds at the end.
+#
+# Caches live outside the tree, so a clean clone on the same machine reuses them: ccache
+# (~/.cache/ccache) for every compiler call and ~/.cache/mpos/clang-tidy for clean clang-tidy
+# results. Benchmarks are not built here: scripts/bench.sh builds and runs them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
-bash scripts/deps.sh
+stage_names=()
+stage_seconds=()
+stage_start=$start
+# stage NAME: ends the running stage, keeping its seconds, and announces the next ("" ends).
+stage() {
+  local now
+  now=$(date +%s)
+  [ ${#stage_names[@]} -eq 0 ] || stage_seconds+=($((now - stage_start)))
+  stage_start=$now
+  [ -n "$1" ] || return 0
+  stage_names+=("$1")
+  echo "=== $1 ==="
+}
+# Printed however the run ends, so a failed run shows where its time went too.
+report_stages() {
+  stage ""
+  echo "stage times (s):"
+  for i in "${!stage_names[@]}"; do
+    printf '  %-40s %5d\n' "${stage_names[$i]}" "${stage_seconds[$i]}"
+  done
+  printf '  %-40s %5d\n' "total" "$(($(date +%s) - start))"
+}
+trap report_stages EXIT
 
-echo "=== build (warnings are errors) ==="
-bash scripts/build.sh build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMPOS_WERROR=ON
-echo "=== tests ==="
+stage "deps"
+bash scripts/deps.sh
+common=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMPOS_WERROR=ON -DMPOS_BUILD_BENCHMARKS=OFF)
+
+stage "build (warnings are errors)"
+bash scripts/build.sh build "${common[@]}"
+
+stage "tests"
 (cd build && ctest -j "$(nproc)" --output-on-failure --timeout 300)
 
-echo "=== lint ==="
+stage "lint (clang-format, clang-tidy)"
 bash scripts/lint.sh build
 
-echo "=== AddressSanitizer + UndefinedBehaviorSanitizer ==="
-bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMPOS_WERROR=ON \
-  -DMPOS_SANITIZE=ON -DMPOS_BUILD_BENCHMARKS=OFF
+stage "ASan+UBSan build"
+# The process tests (label `process`: the CLI, the simulators and the end-to-end cell, which
+# mostly exercise the harness) ran above; this tree has the in-process tests only.
+bash scripts/build.sh build-asan "${common[@]}" -DMPOS_SANITIZE=ON -DMPOS_PROCESS_TESTS=OFF
+stage "ASan+UBSan tests"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
-# The end-to-end timing tests ran in the plain build; here everything else runs.
-(cd build-asan && ctest -j "$(nproc)" --output-on-failure --timeout 600 -E '^e2e_')
+(cd build-asan && ctest -j "$(nproc)" --output-on-failure --timeout 600)
 
-echo "=== ThreadSanitizer: the RT core and stages ==="
-bash scripts/build.sh build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMPOS_WERROR=ON \
-  -DMPOS_TSAN=ON -DMPOS_BUILD_BENCHMARKS=OFF --target rt_tests rt_stage_tests
+stage "TSan build (the RT core and stages)"
+bash scripts/build.sh build-tsan "${common[@]}" -DMPOS_TSAN=ON --target rt_tests rt_stage_tests
+stage "TSan tests"
 export TSAN_OPTIONS=halt_on_error=1
 build-tsan/bin/rt_tests --gtest_brief=1
 build-tsan/bin/rt_stage_tests --gtest_brief=1
 
-echo "=== libFuzzer: the RSI parser, 60 s ==="
-# libFuzzer reports every new input; the whole log goes to a file, its summary here.
-bash drivers/rsi/fuzz/run_fuzz.sh 60 >build-fuzz.log 2>&1 || { tail -60 build-fuzz.log; exit 1; }
+fuzz_seconds=20
+stage "libFuzzer: the RSI parser, ${fuzz_seconds} s"
+# libFuzzer reports every new input; the whole log goes to a file, its summary here. The seed
+# corpus is replayed in every ctest run above; a long run is run_fuzz.sh 3600.
+bash drivers/rsi/fuzz/run_fuzz.sh "$fuzz_seconds" >build-fuzz.log 2>&1 ||
+  { tail -60 build-fuzz.log; exit 1; }
 grep -E '^(fuzz_rsi_parser|stat::number_of_executed_units|stat::peak_rss_mb)' build-fuzz.log || true
-count() {
-  local dir=$1
-  shift
-  (cd "$dir" && ctest -N "$@" | sed -n 's/^Total Tests: //p')
-}
-echo "all checks passed in $(($(date +%s) - start)) s (tests, lint, sanitizers)"
-tsan=$(($(build-tsan/bin/rt_tests --gtest_list_tests | grep -c '^  ') + $(build-tsan/bin/rt_stage_tests --gtest_list_tests | grep -c '^  ')))
-echo "mpos: $(($(count build) + $(count build-asan -E '^e2e_') + tsan + 1)) passed, 0 failed"
+
+count_ctest() { (cd "$1" && ctest -N | sed -n 's/^Total Tests: //p'); }
+count_gtest() { "$1" --gtest_list_tests | grep -c '^  '; }
+plain=$(count_ctest build)
+asan=$(count_ctest build-asan)
+tsan=$(($(count_gtest build-tsan/bin/rt_tests) + $(count_gtest build-tsan/bin/rt_stage_tests)))
+echo "mpos: $((plain + asan + tsan + 1)) passed, 0 failed ($plain tests, $asan again under" \
+  "ASan+UBSan, $tsan under TSan, 1 fuzz run)"

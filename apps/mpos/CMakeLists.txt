@@ -35,7 +35,7 @@ include(GNUInstallDirs)
 install(TARGETS mpos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS plots/mpos_plot.py DESTINATION ${CMAKE_INSTALL_BINDIR}/plots)
 
-if(MPOS_BUILD_TESTS)
+if(MPOS_BUILD_TESTS AND MPOS_PROCESS_TESTS)
   # `mpos monitor`, `mpos record` and `mpos plot` run as a user runs them (the binary as a child
   # process). DDS tests use domains 80-89 on lo, with a partition named after the test process.
   add_executable(mpos_cli_tests tests/test_plot_cli.cpp tests/test_telemetry_cli.cpp)
@@ -47,5 +47,5 @@ if(MPOS_BUILD_TESTS)
                              MPOS_CLI="$<TARGET_FILE:mpos>")
   add_dependencies(mpos_cli_tests mpos)
   gtest_discover_tests(mpos_cli_tests TEST_PREFIX cli_ DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 120)
+                       PROPERTIES TIMEOUT 120 LABELS process)
 endif()

@@ -25,6 +25,12 @@ if(MPOS_BUILD_TESTS)
     tests/test_round_trip.cpp
     tests/test_no_allocation.cpp
     LIBS mpos_rsi)
+  # The fuzzer's seed corpus replayed through its invariants on every run, with any compiler
+  # (the timed libFuzzer run is drivers/rsi/fuzz/run_fuzz.sh).
+  add_executable(fuzz_rsi_parser_replay fuzz/fuzz_rsi_parser.cpp fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_rsi_parser_replay PRIVATE mpos_rsi mpos_warnings)
+  add_test(NAME rsi_fuzz_corpus_replay
+           COMMAND fuzz_rsi_parser_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
 endif()
 
 if(MPOS_BUILD_BENCHMARKS)

@@ -71,8 +71,8 @@ def true_error_ok(program, label):
           f"Z {e['Z']:+.4f} mm")
 
 
-def accuracy(bin_dir, tmp, cycle, mode, port):
-    cell = Cell(bin_dir, tmp, cycle_ms=int(cycle), mode=mode, port=int(port))
+def accuracy(bin_dir, tmp, cycle, mode):
+    cell = Cell(bin_dir, tmp, cycle_ms=int(cycle), mode=mode)
     cell.start()
     try:
         out, t = cell.train()
@@ -97,8 +97,8 @@ def history_event(status, event, **match):
     return None
 
 
-def failure(bin_dir, tmp, port):
-    cell = Cell(bin_dir, tmp, cycle_ms=12, mode="relative", port=int(port),
+def failure(bin_dir, tmp):
+    cell = Cell(bin_dir, tmp, cycle_ms=12, mode="relative",
                 training_dofs=("X", "Y", "Z"))
     cell.start()
     try:
@@ -151,8 +151,8 @@ def failure(bin_dir, tmp, port):
         cell.stop()
 
 
-def observability(bin_dir, tmp, port):
-    cell = Cell(bin_dir, tmp, cycle_ms=12, mode="relative", port=int(port),
+def observability(bin_dir, tmp):
+    cell = Cell(bin_dir, tmp, cycle_ms=12, mode="relative",
                 training_dofs=("X", "Y", "Z", "B"))
     cell.start()
     try:
@@ -166,11 +166,11 @@ def observability(bin_dir, tmp, port):
         cell.stop()
 
 
-def telemetry(bin_dir, tmp, port):
+def telemetry(bin_dir, tmp):
     """A subscriber in another process (`mpos record`) gets every cycle of a positioning run, in
     order, while another one has stalled (reliable, keep-all, never taking); with DDS failing to
     start, mposd runs on unchanged."""
-    cell = Cell(bin_dir, tmp, cycle_ms=12, mode="absolute", port=int(port),
+    cell = Cell(bin_dir, tmp, cycle_ms=12, mode="absolute",
                 training_dofs=("X", "Y", "Z"))
     cell.start()
     stalled = None
@@ -220,7 +220,7 @@ def telemetry(bin_dir, tmp, port):
 
     tmp2 = os.path.join(tmp, "no-dds")
     os.makedirs(tmp2)
-    cell = Cell(bin_dir, tmp2, cycle_ms=12, mode="relative", port=int(port) + 1,
+    cell = Cell(bin_dir, tmp2, cycle_ms=12, mode="relative",
                 training_dofs=("X", "Y", "Z"), telemetry="{interface: nonexistent0}")
     cell.start()
     try:
@@ -234,10 +234,10 @@ def telemetry(bin_dir, tmp, port):
         cell.stop()
 
 
-def udp(bin_dir, tmp, port):
+def udp(bin_dir, tmp):
     """The sensors as the UDP signal stream at 4 ms: training, a NaN sensor mid-positioning,
     lost and late packets, and tracking a part on a moving conveyor."""
-    cell = Cell(bin_dir, tmp, cycle_ms=4, mode="relative", port=int(port),
+    cell = Cell(bin_dir, tmp, cycle_ms=4, mode="relative",
                 training_dofs=("X", "Y", "Z"), sensors="udp")
     cell.start()
     try:

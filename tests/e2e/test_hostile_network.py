@@ -149,8 +149,8 @@ HOSTILE = [lose_short, lose_long, late_burst, duplicate, reorder, stray, flood, 
 BENIGN = [duplicate, reorder_few, stray]
 
 
-def hostile_cell(bin_dir, tmp, cycle, mode, port, seed, **kw):
-    return Cell(bin_dir, tmp, cycle_ms=int(cycle), mode=mode, port=int(port), seed=seed,
+def hostile_cell(bin_dir, tmp, cycle, mode, seed, **kw):
+    return Cell(bin_dir, tmp, cycle_ms=int(cycle), mode=mode, seed=seed,
                 training_dofs=("X", "Y", "Z"),
                 cellsim_args=LIMITS + kw.pop("cellsim_args", []), **kw)
 
@@ -211,10 +211,10 @@ def train_until_active(cell, label, chaos=None):
           f"{label}: a model is active ({t.get('state')}, {t.get('error', '')})")
 
 
-def random_case(bin_dir, tmp, cycle, mode, seed, port):
+def random_case(bin_dir, tmp, cycle, mode, seed):
     rng = random.Random(int(seed))
     label = f"{cycle} ms {mode} seed {seed}"
-    cell = hostile_cell(bin_dir, tmp, cycle, mode, port, int(seed))
+    cell = hostile_cell(bin_dir, tmp, cycle, mode, int(seed))
     cell.start()
     sampler = BooksSampler(cell)
     sampler.start()
@@ -240,9 +240,9 @@ def random_case(bin_dir, tmp, cycle, mode, seed, port):
     finish(cell, sampler, label)
 
 
-def liveness_case(bin_dir, tmp, cycle, mode, port):
+def liveness_case(bin_dir, tmp, cycle, mode):
     label = f"liveness {cycle} ms {mode}"
-    cell = hostile_cell(bin_dir, tmp, cycle, mode, port, 3)
+    cell = hostile_cell(bin_dir, tmp, cycle, mode, 3)
     cell.start()
     sampler = BooksSampler(cell)
     sampler.start()
@@ -274,9 +274,9 @@ def wait_for(predicate, seconds, what):
     return False
 
 
-def reproductions(bin_dir, tmp, mode, port):
+def reproductions(bin_dir, tmp, mode):
     label = f"reproductions {mode}"
-    cell = hostile_cell(bin_dir, tmp, 4, mode, port, 5, cellsim_args=["--nan-as-text", "1"])
+    cell = hostile_cell(bin_dir, tmp, 4, mode, 5, cellsim_args=["--nan-as-text", "1"])
     cell.start()
     sampler = BooksSampler(cell)
     sampler.start()
@@ -361,9 +361,9 @@ def reproductions(bin_dir, tmp, mode, port):
           f"{label}: {lines} log lines about {malformed} malformed datagrams in 0.6 s")
 
 
-def mismatch(bin_dir, tmp, port):
+def mismatch(bin_dir, tmp):
     label = "a 4 ms robot against robot.cycle_ms 12"
-    cell = Cell(bin_dir, tmp, cycle_ms=12, robot_cycle_ms=4, mode="relative", port=int(port),
+    cell = Cell(bin_dir, tmp, cycle_ms=12, robot_cycle_ms=4, mode="relative",
                 training_dofs=("X",), training_range_mm=3, cellsim_args=LIMITS)
     cell.start()
     sampler = BooksSampler(cell)
@@ -396,11 +396,11 @@ def main():
     with (tempfile.TemporaryDirectory(prefix="mpos-hostile-") if not keep
           else _Kept(keep)) as tmp:
         if case == "random":
-            cycle, mode, seed, port = args
+            cycle, mode, seed = args
             for k in range(int(os.environ.get("MPOS_HOSTILE_SEEDS", "1"))):
                 sub = os.path.join(tmp, str(k))
                 os.mkdir(sub)
-                random_case(bin_dir, sub, cycle, mode, int(seed) + 1000 * k, port)
+                random_case(bin_dir, sub, cycle, mode, int(seed) + 1000 * k)
         elif case == "liveness":
             liveness_case(bin_dir, tmp, *args)
         elif case == "reproductions":

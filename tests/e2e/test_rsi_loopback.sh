@@ -7,13 +7,17 @@
 # for milliseconds now and then) mposd's own answer time must still stay within the cycle, and
 # the robot may see at most 0.5 % of answers late and 1 % of packets without their increment
 # (a stalled compute thread; mposd counts it); the counts are printed either way.
-# Usage: test_rsi_loopback.sh <bin dir> <source dir> <cycle ms> <relative|absolute> <port>
+# Usage: test_rsi_loopback.sh <bin dir> <source dir> <cycle ms> <relative|absolute>
 set -euo pipefail
 bin=$1
 src=$2
 cycle=$3
 mode=$4
-port=$5
+# The robot's port and the DDS domain, free at run time (tests/support/test_lease.sh).
+source "$src/tests/support/test_lease.sh"
+lease_ports 1
+lease_domain
+port=$LEASED_PORT
 seconds=${MPOS_E2E_SECONDS:-10}
 # As ROSI learned: absolute mode with HOLDON=1 (a late answer keeps the offset), relative with 0.
 holdon=false
@@ -69,7 +73,7 @@ replay: {trace: $tmp/still.trace.csv, loop: false}
 model: $tmp/model.json
 controller: {kind: proportional, kp: 0.2}
 limits: {max_offset_mm: 50}
-telemetry: {domain_id: $((port % 100 + 100))}
+telemetry: {domain_id: $LEASED_DOMAIN}
 control: {socket: $tmp/mposd.sock}
 YAML
 

@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # SIGTERM while tracking: mposd keeps answering with zero corrections (relative mode) while the
 # robot is still sending, up to its shutdown grace, then exits 0 and removes its control socket.
-# Usage: test_sigterm.sh <bin dir> <source dir> <port>
+# Usage: test_sigterm.sh <bin dir> <source dir>
 set -euo pipefail
 bin=$1
 src=$2
-port=$3
+# The robot's port and the DDS domain, free at run time (tests/support/test_lease.sh).
+source "$src/tests/support/test_lease.sh"
+lease_ports 1
+lease_domain
+port=$LEASED_PORT
 tmp=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
 "$bin/mpos" solve --trace "$src/training/examples/xyz.trace.csv" --out "$tmp/model.json" >/dev/null
@@ -19,7 +23,7 @@ signals:
 replay: {trace: $src/training/examples/xyz.trace.csv}
 model: $tmp/model.json
 limits: {max_offset_mm: 50}
-telemetry: {domain_id: $((port % 100 + 100))}
+telemetry: {domain_id: $LEASED_DOMAIN}
 control: {socket: $tmp/mposd.sock}
 YAML
 "$bin/mposd" --config "$tmp/mposd.yaml" 2>"$tmp/mposd.log" &

@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # mposd reading a trace without its end line ('# end: N rows': a copy cut short, or an older
 # file) says so in its log, for the model's trace and for a replayed one, and still starts.
-# Usage: test_trace_warnings.sh <bin dir> <source dir> <port>
+# Usage: test_trace_warnings.sh <bin dir> <source dir>
 set -euo pipefail
 bin=$1
 src=$2
-port=$3
+# The robot's port and the DDS domain, free at run time (tests/support/test_lease.sh).
+source "$src/tests/support/test_lease.sh"
+lease_ports 1
+lease_domain
+port=$LEASED_PORT
 tmp=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
 # The first 1856 of the 2750 rows, as a copy cut at a row boundary leaves them.
@@ -22,7 +26,7 @@ signals:
 replay: {trace: $tmp/cut.trace.csv}
 model: $tmp/model.json
 limits: {max_offset_mm: 50}
-telemetry: {domain_id: $((port % 100 + 100))}
+telemetry: {domain_id: $LEASED_DOMAIN}
 control: {socket: $tmp/mposd.sock}
 YAML
 "$bin/mposd" --config "$tmp/mposd.yaml" 2>"$tmp/mposd.log" &

@@ -2,6 +2,7 @@
 # Builds the RSI parser fuzzer in build-fuzz/ (clang, libFuzzer + ASan + UBSan) and runs it for
 # SECONDS on a copy of the seed corpus, so the corpus in git stays small. Exits non-zero when the
 # fuzzer finds a crash or a broken invariant; the input is kept in build-fuzz/fuzz-artifacts/.
+# CI runs it for 20 s (scripts/test.sh); a real search is an hour: run_fuzz.sh 3600.
 # Usage: drivers/rsi/fuzz/run_fuzz.sh SECONDS
 set -euo pipefail
 seconds=${1:?usage: run_fuzz.sh SECONDS}
@@ -9,10 +10,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../../.." && pwd)
 build=$root/build-fuzz
 
-mkdir -p "$build"
-CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DMPOS_FUZZ=ON -DMPOS_BUILD_TESTS=OFF \
-  -DMPOS_BUILD_BENCHMARKS=OFF >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
-cmake --build "$build" --target fuzz_rsi_parser -j "$(nproc)"
+CC=clang CXX=clang++ bash "$root/scripts/build.sh" "$build" -DMPOS_FUZZ=ON -DMPOS_BUILD_TESTS=OFF \
+  -DMPOS_BUILD_BENCHMARKS=OFF --target fuzz_rsi_parser
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
