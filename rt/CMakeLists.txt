@@ -1,5 +1,6 @@
-# The real-time core: SPSC rings, the model slot, RT thread set-up, the periodic timer and latency
-# statistics. Knows only hal/.
+# The real-time core: SPSC rings, the triple buffer (latest-value hand-offs: the active model,
+# the newest frame and command), RT thread set-up, the periodic timer and latency statistics.
+# Knows only hal/.
 add_library(mpos_rt
   src/latency_stats.cpp
   src/periodic_timer.cpp
@@ -11,7 +12,7 @@ target_link_libraries(mpos_rt PUBLIC mpos_hal Threads::Threads PRIVATE mpos_warn
 if(MPOS_BUILD_TESTS)
   mpos_add_gtest(rt_tests
     tests/test_spsc_ring.cpp
-    tests/test_model_slot.cpp
+    tests/test_triple_buffer.cpp
     tests/test_periodic_timer.cpp
     tests/test_latency_stats.cpp
     tests/test_rt_setup.cpp

@@ -222,9 +222,9 @@ std::string Daemon::status_json() {
   j["robot_connected"] = pipeline_->link_connected();
   j["model"] = model_path_;
   j["model_version"] = model_version_;
-  j["model_variant"] = cmd.model_variant == rt::kFullModelVariant   ? std::string("full")
-                       : cmd.model_variant == rt::kMaskModelVariant ? std::string("mask")
-                       : cmd.model_variant == rt::kNoModelVariant
+  j["model_variant"] = cmd.model_variant == kFullModelVariant   ? std::string("full")
+                       : cmd.model_variant == kMaskModelVariant ? std::string("mask")
+                       : cmd.model_variant == kNoModelVariant
                            ? std::string("none")
                            : "without " + (model_ && cmd.model_variant - 1U < model_->signals.size()
                                                ? model_->signals[cmd.model_variant - 1U]
@@ -344,13 +344,13 @@ std::string Daemon::handle(const std::string& request) {
 }
 
 std::string Daemon::variant_name(std::uint32_t variant) const {
-  if (variant == rt::kFullModelVariant) {
+  if (variant == kFullModelVariant) {
     return "the full model";
   }
-  if (variant == rt::kMaskModelVariant) {
+  if (variant == kMaskModelVariant) {
     return "the model re-solved for the lost signals";
   }
-  if (variant == rt::kNoModelVariant) {
+  if (variant == kNoModelVariant) {
     return "no model (waiting for a re-solve)";
   }
   const std::size_t i = variant - 1U;
@@ -451,13 +451,8 @@ int Daemon::run(const std::atomic<bool>& stop) {
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
   pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
-  for (int t = 0; t < 3; ++t) {
-    std::cerr << "mposd: thread "
-              << (t == 0   ? "rsi"
-                  : t == 1 ? "compute"
-                           : "acquisition")
-              << ":\n"
-              << pipeline_->report(t).to_string();
+  for (const rt::PipelineThread t : rt::kPipelineThreads) {
+    std::cerr << "mposd: thread " << rt::to_string(t) << ":\n" << pipeline_->report(t).to_string();
   }
   std::cerr << "mposd: answering the robot on " << link_->local().to_string() << ", control at "
             << control_->path() << "\n";

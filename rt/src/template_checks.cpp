@@ -1,10 +1,10 @@
-// The ring and the model slot are header-only templates. Instantiating every member here once
+// The ring and the triple buffer are header-only templates. Instantiating every member here once
 // compiles them with the project's warnings and puts them in front of clang-tidy, which only
 // reads translation units.
 
 #include <cstdint>
 
-#include "mpos/rt/model_slot.hpp"
+#include "mpos/rt/triple_buffer.hpp"
 #include "mpos/rt/spsc_ring.hpp"
 
 namespace mpos::rt {

@@ -20,6 +20,7 @@ if(MPOS_BUILD_TESTS)
     tests/test_acquisition_stage.cpp
     tests/test_compute_stage.cpp
     tests/test_controller.cpp
+    tests/test_pipeline.cpp
     tests/test_rsi_answer.cpp
     tests/test_rsi_session.cpp
     LIBS mpos_rt_stages)

@@ -44,6 +44,7 @@ void TraceReplaySource::poll(std::int64_t now_ns, SignalFrame& frame) noexcept {
     return;  // no new sample: let it age
   }
   delivered_row_ = row_;
+  played_.store(played_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   for (const auto& [column, slot] : columns_) {
     frame.values[static_cast<Eigen::Index>(slot)] =
         trace_.s(static_cast<Eigen::Index>(row_), column);

@@ -48,7 +48,6 @@ LinkEvent UdpRsiLink::receive(RobotInput& in, std::int64_t timeout_ns) noexcept 
   in.ipoc = packet.ipoc;
   in.received_ns = now;
   in.source_port = ntohs(from.addr.sin_port);
-  in.ipoc_only = packet.ipoc_only;
   in.has_pose = packet.has_rist;
   in.pose_invalid = packet.rist_invalid;
   in.has_delay = packet.has_delay;

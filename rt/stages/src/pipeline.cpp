@@ -36,6 +36,7 @@ void RsiTagSource::poll(std::int64_t /*now_ns*/, SignalFrame& frame) noexcept {
   if (!drain_to_latest(packets_, in)) {
     return;
   }
+  received_.store(received_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   for (std::size_t i = 0; i < count_; ++i) {
     const Channel& c = channels_[i];
     const bool present = (in.tag_mask >> c.tag) & 1U;
@@ -56,7 +57,7 @@ Pipeline::Pipeline(const PipelineConfig& config, RobotLink& link, AcquisitionSta
       link_(link),
       acquisition_(acquisition),
       answerer_(config.rsi),
-      frames_(config.ring_capacity),
+      frames_(SignalFrame{}),
       commands_(config.ring_capacity),
       robot_samples_(config.ring_capacity),
       to_acquisition_(config.ring_capacity),
@@ -99,10 +100,28 @@ void Pipeline::stop() {
   running_ = false;
 }
 
-const RtReport& Pipeline::report(int thread) const {
-  return thread == 0   ? rsi_thread_.report()
-         : thread == 1 ? compute_thread_.report()
-                       : acquisition_thread_.report();
+const char* to_string(PipelineThread thread) noexcept {
+  switch (thread) {
+    case PipelineThread::kRsi:
+      return "rsi";
+    case PipelineThread::kCompute:
+      return "compute";
+    case PipelineThread::kAcquisition:
+      return "acquisition";
+  }
+  return "?";
+}
+
+const RtReport& Pipeline::report(PipelineThread thread) const {
+  switch (thread) {
+    case PipelineThread::kRsi:
+      return rsi_thread_.report();
+    case PipelineThread::kCompute:
+      return compute_thread_.report();
+    case PipelineThread::kAcquisition:
+      break;
+  }
+  return acquisition_thread_.report();
 }
 
 CorrectionCommand Pipeline::last_command() noexcept { return command_view_.latest(); }
@@ -110,9 +129,8 @@ CorrectionCommand Pipeline::last_command() noexcept { return command_view_.lates
 SignalFrame Pipeline::last_frame() noexcept { return frame_view_.latest(); }
 
 std::uint64_t Pipeline::ring_drops() const noexcept {
-  return frames_.dropped() + commands_.dropped() + robot_samples_.dropped() +
-         to_acquisition_.dropped() + requests_.dropped() + events_.dropped() + training_.dropped() +
-         compute_events_.dropped();
+  return commands_.dropped() + robot_samples_.dropped() + to_acquisition_.dropped() +
+         requests_.dropped() + events_.dropped() + training_.dropped() + compute_events_.dropped();
 }
 
 void Pipeline::event(RtEvent::Kind kind, std::uint64_t value, const char* detail) noexcept {
@@ -252,7 +270,6 @@ void Pipeline::rsi_loop() noexcept {
 }
 
 void Pipeline::compute_loop() noexcept {
-  SignalFrame frame;
   RobotSample sample;
   ControlRequest request;
   std::uint64_t seen = 0;
@@ -292,7 +309,7 @@ void Pipeline::compute_loop() noexcept {
     while (requests_.try_pop(request)) {
       compute_.request(request);
     }
-    drain_to_latest(frames_, frame);
+    const SignalFrame& frame = frames_.latest();
     const ActiveModel& model = model_.latest();
     const CorrectionCommand& cmd = compute_.step(model, frame, monotonic_ns());
     commands_.try_push(cmd);
@@ -341,7 +358,7 @@ void Pipeline::acquisition_loop() noexcept {
     acquisition_overruns_.fetch_add(timer.wait_next(), std::memory_order_relaxed);
     acquisition_jitter_.record(timer.last_lateness_ns());
     const SignalFrame& frame = acquisition_.step(monotonic_ns());
-    frames_.try_push(frame);
+    frames_.publish(frame);
     frame_view_.publish(frame);
   }
   notify_loop_exit("acquisition");

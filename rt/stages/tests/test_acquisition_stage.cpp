@@ -21,6 +21,7 @@ class FakeSource final : public SignalSource {
       pending_ = false;
     }
   }
+  SourceCounters source_counters() const noexcept override { return {}; }
   void deliver(double v, std::int64_t at, bool error = false) {
     value_ = v;
     at_ = at;

@@ -22,7 +22,6 @@ struct RobotInput {
   // robot's packet period are judged by it, whatever this process was doing meanwhile.
   std::int64_t arrival_ns = 0;
   std::uint16_t source_port = 0;  // the controller's UDP port (its address is checked by the link)
-  bool ipoc_only = false;         // a KRC2-style first packet with nothing but IPOC
   bool has_pose = false;
   bool pose_invalid = false;   // RIst was sent but a value in it was not a finite number
   bool has_delay = false;      // Delay.D was sent and read

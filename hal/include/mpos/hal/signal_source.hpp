@@ -11,6 +11,21 @@
 
 namespace mpos {
 
+// What one source has received, in the same four counts whatever the bus: `received` messages
+// it took (datagrams, CAN frames, images, packets, trace rows), `malformed` ones it could not
+// read, `lost` ones that never came (a gap in the sender's sequence), `stale` ones that came
+// after a newer one and were dropped. A source reports the counts that apply to it; the others
+// stay 0. Status and telemetry show one such record per source, so a new driver adds a source,
+// not fields.
+struct SourceCounters {
+  std::uint64_t received = 0;
+  std::uint64_t malformed = 0;
+  std::uint64_t lost = 0;
+  std::uint64_t stale = 0;
+
+  bool operator==(const SourceCounters&) const = default;
+};
+
 // Where a source writes: its channels' slots in the frame (value, state, time of measurement).
 struct SignalSlot {
   std::size_t frame_index;  // position in SignalFrame
@@ -29,6 +44,9 @@ class SignalSource {
   // state: kValid, kNoData or kSourceError; the acquisition stage adds timeout, range and
   // plausibility checks). Must not allocate, lock or block.
   virtual void poll(std::int64_t now_ns, SignalFrame& frame) noexcept = 0;
+
+  // Any thread: the source's counts so far (written by poll, so a source keeps them atomic).
+  virtual SourceCounters source_counters() const noexcept = 0;
 };
 
 }  // namespace mpos

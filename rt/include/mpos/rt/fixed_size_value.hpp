@@ -1,5 +1,5 @@
 #pragma once
-// What the rings and the model slot carry: values the RT side can copy without the heap.
+// What the rings and the triple buffers carry: values the RT side can copy without the heap.
 //
 // The test is "trivially destructible and copy-assignable", not "trivially copyable": a type that
 // owns heap memory has to free it in a destructor, so std::vector, std::string, std::function and

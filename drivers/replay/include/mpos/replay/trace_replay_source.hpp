@@ -3,6 +3,7 @@
 // signal takes one of the trace's signal columns, and the rows are played at their recorded
 // times (optionally looping). The trace is loaded at start-up; poll only indexes into it.
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,6 +28,12 @@ class TraceReplaySource final : public SignalSource {
   // The first poll starts the clock; row i is played from t[i] − t[0] after it.
   void poll(std::int64_t now_ns, SignalFrame& frame) noexcept override;
 
+  // received: rows played (a row skipped because polls came slower than the trace is not lost:
+  // the source plays what is due now).
+  SourceCounters source_counters() const noexcept override {
+    return {played_.load(std::memory_order_relaxed), 0, 0, 0};
+  }
+
   std::size_t row() const noexcept { return row_; }
   bool finished() const noexcept { return finished_; }
 
@@ -38,6 +45,7 @@ class TraceReplaySource final : public SignalSource {
   std::size_t row_ = 0;
   std::size_t delivered_row_ = static_cast<std::size_t>(-1);
   bool finished_ = false;
+  std::atomic<std::uint64_t> played_{0};
 };
 
 }  // namespace mpos::replay

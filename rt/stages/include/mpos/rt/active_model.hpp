@@ -1,5 +1,5 @@
 #pragma once
-// What the compute stage runs on, handed from the non-RT side through the model slot: the
+// What the compute stage runs on, handed from the non-RT side through a triple buffer: the
 // trained model (s0, J) mapped onto the signal frame, and the loop's gains and limits.
 // Fixed size, so the hand-off copies it without heap.
 
@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "mpos/hal/dof.hpp"
+#include "mpos/hal/model_variant.hpp"
 #include "mpos/hal/signal_frame.hpp"
 
 namespace mpos::rt {
@@ -49,11 +50,6 @@ struct ModelVariant {
   Dof blind_dof = Dof::X;  // when not observable: the DOF the remaining signals cannot see
   ModelJacobian jacobian = ModelJacobian::Zero();
 };
-
-// model_variant values in CorrectionCommand besides 1 + i (the variant without model signal i).
-inline constexpr std::uint8_t kFullModelVariant = 0;
-inline constexpr std::uint8_t kMaskModelVariant = 255;
-inline constexpr std::uint8_t kNoModelVariant = 254;  // no variant for the current mask (yet)
 
 struct ActiveModel {
   std::uint64_t version = 0;                            // 0: no model loaded

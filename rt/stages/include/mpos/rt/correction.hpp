@@ -64,7 +64,7 @@ struct CorrectionCommand {
   FaultCode fault = FaultCode::kNone;
   std::uint8_t fault_detail = 0;      // the signal or DOF index the fault names
   std::uint64_t invalid_mask = 0;     // bit i: model signal i is invalid this cycle
-  std::uint8_t model_variant = 0;     // kFullModelVariant, 1 + i (without signal i), or the mask's
+  std::uint8_t model_variant = 0;     // hal/model_variant.hpp
   bool request_flag = false;          // the robot program's request tag as this step saw it
   std::uint64_t ipoc = 0;             // of the newest robot packet when this was computed
   std::uint64_t trainings_done = 0;   // completed training motions since start

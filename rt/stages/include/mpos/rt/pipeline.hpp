@@ -1,7 +1,7 @@
 #pragma once
 // The RT side assembled: three pinned threads joined by SPSC rings.
 //
-//   acquisition (periodic) ── SignalFrame ring ──▶ compute (periodic, cycle) ── command ring ──▶
+//   acquisition (periodic) ── newest SignalFrame ─▶ compute (periodic, cycle) ── command ring ──▶
 //   RSI
 //        ▲                                            ▲      ▲                                  │
 //        └──── RobotInput ring (RSI tags) ─────────────┼──────┼──── RobotSample ring ───────────┘
@@ -16,6 +16,7 @@
 // Acquisition is periodic on its own timer, as the sensors are. Nothing here allocates, locks
 // or logs after start(); the non-RT side reads counters, snapshots and events.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -26,10 +27,10 @@
 #include "mpos/rt/cache_line.hpp"
 #include "mpos/rt/compute_stage.hpp"
 #include "mpos/rt/latency_stats.hpp"
-#include "mpos/rt/model_slot.hpp"
 #include "mpos/rt/rsi_answer.hpp"
 #include "mpos/rt/rt_setup.hpp"
 #include "mpos/rt/spsc_ring.hpp"
+#include "mpos/rt/triple_buffer.hpp"
 
 namespace mpos::rt {
 
@@ -92,12 +93,24 @@ class RsiTagSource final : public SignalSource {
   void add_channel(Channel c);  // before start
   std::string_view kind() const noexcept override { return "rsi"; }
   void poll(std::int64_t now_ns, SignalFrame& frame) noexcept override;
+  // received: robot packets it took the tags of, the newest at each poll (the RSI link counts
+  // the malformed and lost ones).
+  SourceCounters source_counters() const noexcept override {
+    return {received_.load(std::memory_order_relaxed), 0, 0, 0};
+  }
 
  private:
   SpscRing<RobotInput>& packets_;
+  std::atomic<std::uint64_t> received_{0};
   std::array<Channel, kMaxSignals> channels_{};
   std::size_t count_ = 0;
 };
+
+// The threads of a pipeline, to ask for one's RT set-up report.
+enum class PipelineThread : std::uint8_t { kRsi, kCompute, kAcquisition };
+inline constexpr std::array<PipelineThread, 3> kPipelineThreads = {
+    PipelineThread::kRsi, PipelineThread::kCompute, PipelineThread::kAcquisition};
+const char* to_string(PipelineThread thread) noexcept;
 
 // Members are grouped by the thread that writes them, not packed: the two counters the RSI and
 // compute threads hand to each other sit on cache lines of their own.
@@ -145,12 +158,18 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   // Packets answered with the previous packet's command because compute had not finished.
   std::uint64_t compute_overruns() const noexcept { return compute_overruns_.load(); }
   std::uint64_t acquisition_overruns() const noexcept { return acquisition_overruns_.load(); }
+  // Values a consumer wanted and never got because its ring was full: robot samples the compute
+  // thread missed, commands and input tags the RSI thread could not hand on, requests, events
+  // and training rows the non-RT side did not drain in time. Frames are not among them: the
+  // compute stage only ever runs on the newest frame, so one that a newer frame replaced before
+  // compute looked (the robot is silent, compute sleeps) was never going to be read, not lost.
+  // A silent robot therefore counts no drops, however long it is silent.
   std::uint64_t ring_drops() const noexcept;
   LatencySnapshot answer_latency() const { return answer_latency_.snapshot(); }
   // From a packet's arrival to its command being ready for the next answer.
   LatencySnapshot compute_latency() const { return compute_latency_.snapshot(); }
   LatencySnapshot acquisition_jitter() const { return acquisition_jitter_.snapshot(); }
-  const RtReport& report(int thread) const;  // 0 RSI, 1 compute, 2 acquisition
+  const RtReport& report(PipelineThread thread) const;
   bool link_connected() const noexcept { return connected_.load(std::memory_order_relaxed); }
 
  private:
@@ -170,7 +189,7 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   ComputeStage compute_;
   LinkCounters counters_;
 
-  SpscRing<SignalFrame> frames_;                  // acquisition → compute
+  TripleBuffer<SignalFrame> frames_;              // acquisition → compute (the newest frame)
   SpscRing<CorrectionCommand> commands_;          // compute → RSI
   SpscRing<RobotSample> robot_samples_;           // RSI → compute
   SpscRing<RobotInput> to_acquisition_;           // RSI → acquisition (input tags)

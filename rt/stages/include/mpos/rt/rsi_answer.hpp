@@ -62,9 +62,8 @@ struct LinkCounters {
   std::atomic<std::uint64_t> opening{0};          // answered while a session opened
   std::atomic<std::uint64_t> silences{0};         // no packet of the session for silence_cycles
   std::atomic<std::uint64_t> resumed{0};          // back after a silence, the same session
-  std::atomic<std::uint64_t> max_answer_ns{0};
-  std::atomic<std::int64_t> period_ns{0};  // the robot's measured packet period
-  std::atomic<std::int64_t> delay{0};      // its Delay.D, as last read
+  std::atomic<std::int64_t> period_ns{0};         // the robot's measured packet period
+  std::atomic<std::int64_t> delay{0};             // its Delay.D, as last read
 };
 
 // What one packet is to the loop.

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 
 #include "mpos/hal/signal_frame.hpp"
-#include "mpos/rt/model_slot.hpp"
+#include "mpos/rt/triple_buffer.hpp"
 
 namespace mpos::rt {
 namespace {

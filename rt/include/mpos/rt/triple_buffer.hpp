@@ -1,8 +1,10 @@
 #pragma once
-// The hand-off of the active model (s0, J, gains, limits) from the non-RT side to the RT loop:
-// a triple buffer. One writer publishes whole values; one reader takes the newest complete value
-// at a cycle boundary. Neither side ever waits for the other, and the reader never sees a torn
-// value, because the writer only ever writes a buffer the reader does not hold.
+// A latest-value hand-off between two threads: a triple buffer. It carries the active model
+// (s0, J, gains, limits) from the non-RT side to the RT loop, and the newest frame and command
+// between the RT threads and to the non-RT side. One writer publishes whole values; one reader
+// takes the newest complete value at a cycle boundary. Neither side ever waits for the other, and
+// the reader never sees a torn value, because the writer only ever writes a buffer the reader does
+// not hold.
 //
 // Three buffers: the reader's, the writer's, and a spare ("middle") whose index is exchanged
 // atomically together with a "fresh" bit. publish() fills the writer's buffer and swaps it with

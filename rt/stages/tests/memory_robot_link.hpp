@@ -1,0 +1,72 @@
+#pragma once
+// A RobotLink in memory: a test plays the robot through it, so the whole pipeline (its three
+// threads, rings and counters) runs without a socket. The test queues what reaches mposd — a
+// packet, a malformed datagram, one from a foreign address — and the RSI thread takes it from
+// receive() in order, stamped with the time it took it; the answers come back through
+// take_answer(). Both directions are SPSC rings, so the RSI thread neither locks nor allocates
+// here either. The packets themselves can come from FakeController (fake_controller.hpp).
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <thread>
+
+#include "mpos/hal/clock.hpp"
+#include "mpos/hal/robot_link.hpp"
+#include "mpos/rt/spsc_ring.hpp"
+
+namespace mpos::rt::test {
+
+// One datagram as it reaches the link: what receive() will say it was, and its packet.
+struct QueuedDatagram {
+  LinkEvent event = LinkEvent::kTimeout;
+  RobotInput input;
+};
+
+class MemoryRobotLink final : public RobotLink {
+ public:
+  explicit MemoryRobotLink(std::size_t capacity = 4096) : inbox_(capacity), answers_(capacity) {}
+
+  // Test thread: what the robot sends. False when the inbox is full.
+  bool send(const RobotInput& in) { return inbox_.try_push({LinkEvent::kPacket, in}); }
+  bool send_malformed() { return inbox_.try_push({LinkEvent::kMalformed, {}}); }
+  bool send_foreign() { return inbox_.try_push({LinkEvent::kForeign, {}}); }
+
+  // Test thread: the next answer the RSI thread sent, if there is one.
+  bool take_answer(RobotOutput& out) { return answers_.try_pop(out); }
+  // Any thread: datagrams receive() has handed to the RSI thread so far.
+  std::uint64_t taken() const { return taken_.load(); }
+
+  LinkEvent receive(RobotInput& in, std::int64_t timeout_ns) noexcept override {
+    QueuedDatagram d;
+    if (!inbox_.try_pop(d)) {
+      // Nothing queued: wait as a socket would, but briefly, so the next datagram the test
+      // queues is taken soon and the RSI thread does not spin.
+      std::this_thread::sleep_for(std::chrono::nanoseconds(std::min(timeout_ns, kIdleWaitNs)));
+      in.arrival_ns = monotonic_ns();
+      return LinkEvent::kTimeout;
+    }
+    in = d.input;
+    in.received_ns = monotonic_ns();
+    in.arrival_ns = in.received_ns;
+    taken_.fetch_add(1);
+    return d.event;
+  }
+
+  bool reply(const RobotOutput& out) noexcept override {
+    answers_.try_push(out);
+    return true;
+  }
+
+  const char* last_problem() const noexcept override { return "a datagram the test made bad"; }
+
+ private:
+  static constexpr std::int64_t kIdleWaitNs = 200'000;
+
+  SpscRing<QueuedDatagram> inbox_;
+  SpscRing<RobotOutput> answers_;
+  std::atomic<std::uint64_t> taken_{0};
+};
+
+}  // namespace mpos::rt::test
