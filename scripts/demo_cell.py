@@ -85,7 +85,7 @@ def main():
         show_position("s4 dies mid-positioning", s["program"])
         killed = next(x["fault_since_ipoc"] for x in s["sensors"] if x["name"] == "s4")
         switch = [h for h in cell.status()["history"] if h.get("event") == "model_switch"
-                  and h.get("variant") == "the model without s4" and h["ipoc"] >= killed]
+                  and h.get("variant") == "without s4" and h["ipoc"] >= killed]
         if switch:
             print(f"s4 died at IPOC {killed}; mposd switched to '{switch[0]['variant']}' at IPOC "
                   f"{switch[0]['ipoc']} ({(switch[0]['ipoc'] - killed) // 4} cycles later; the "

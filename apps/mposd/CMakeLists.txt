@@ -10,6 +10,7 @@ add_library(mposd_core STATIC
   daemon.cpp
   daemon_models.cpp
   daemon_telemetry.cpp
+  status_json.cpp
   daemon_config.cpp
   fault_text.cpp
   log_throttle.cpp

@@ -4,11 +4,13 @@
 #include <csignal>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <thread>
 
 #include "active_model_builder.hpp"
 #include "mpos/hal/clock.hpp"
 #include "mpos/training/model_file.hpp"
+#include "status_json.hpp"
 
 namespace mpos::daemon {
 
@@ -196,50 +198,8 @@ Daemon::~Daemon() {
   }
 }
 
-nlohmann::json Daemon::udp_stream_json() const {
-  if (!udp_) {
-    return nullptr;  // no signal uses the stream
-  }
-  const udp::StreamCounters& u = udp_->counters();
-  return {{"datagrams", u.datagrams.load()},
-          {"malformed", u.malformed.load()},
-          {"lost", u.lost.load()},
-          {"stale", u.stale.load()},
-          {"foreign", u.foreign.load()}};
-}
-
 std::string Daemon::status_json() {
-  const rt::LinkCounters& c = pipeline_->link_counters();
-  const rt::CorrectionCommand cmd = pipeline_->last_command();
-  const SignalFrame frame = pipeline_->last_frame();
-  nlohmann::json j;
-  j["state"] = rt::to_string(cmd.state);
-  j["fault"] = rt::to_string(cmd.fault);
-  j["fault_detail"] = cmd.fault_detail;
-  j["fault_text"] = cmd.fault == rt::FaultCode::kNone
-                        ? std::string()
-                        : fault_text(cmd.fault, cmd.fault_detail, fault_context());
-  j["robot_connected"] = pipeline_->link_connected();
-  j["model"] = model_path_;
-  j["model_version"] = model_version_;
-  j["model_variant"] = cmd.model_variant == kFullModelVariant   ? std::string("full")
-                       : cmd.model_variant == kMaskModelVariant ? std::string("mask")
-                       : cmd.model_variant == kNoModelVariant
-                           ? std::string("none")
-                           : "without " + (model_ && cmd.model_variant - 1U < model_->signals.size()
-                                               ? model_->signals[cmd.model_variant - 1U]
-                                               : std::string("?"));
-  j["ipoc"] = cmd.ipoc;
-  nlohmann::json invalid = nlohmann::json::array();
-  for (std::size_t i = 0; model_ && i < model_->signals.size(); ++i) {
-    if ((cmd.invalid_mask >> i) & 1U) {
-      invalid.push_back(model_->signals[i]);
-    }
-  }
-  j["invalid_signals"] = invalid;
-  if (cmd.fault == rt::FaultCode::kUnobservable) {
-    j["fault_dof"] = std::string(dof_name(static_cast<Dof>(cmd.fault_detail)));
-  }
+  nlohmann::json j = daemon::status_json(status_record());
   if (active_) {
     const rt::LoopParams& p = active_->params;
     j["controller"] = {
@@ -251,54 +211,6 @@ std::string Daemon::status_json() {
   }
   j["training"] = training_status_;
   j["history"] = nlohmann::json(std::vector<nlohmann::json>(history_.begin(), history_.end()));
-  nlohmann::json dr;
-  nlohmann::json offset;
-  for (std::size_t d = 0; d < kMaxDofs; ++d) {
-    dr[std::string(kDofNames[d])] = cmd.delta_r[static_cast<Eigen::Index>(d)];
-    offset[std::string(kDofNames[d])] = cmd.offset[static_cast<Eigen::Index>(d)];
-  }
-  j["delta_r"] = dr;
-  j["offset"] = offset;
-  // What the robot holds, as its own Delay.D confirms, before the answer to packet `ipoc`:
-  // the robot's sum of the answers it took is exactly this (in 0.0001 steps).
-  nlohmann::json held;
-  for (std::size_t d = 0; d < kMaxDofs; ++d) {
-    held[std::string(kDofNames[d])] = cmd.robot_applied[static_cast<Eigen::Index>(d)];
-  }
-  j["robot"] = {{"applied", held},
-                {"at_ipoc", cmd.ipoc},
-                {"link_fault", rt::to_string(cmd.link_fault)},
-                {"period_ms", static_cast<double>(c.period_ns.load()) * 1e-6},
-                {"delay", c.delay.load()}};
-  nlohmann::json signals = nlohmann::json::array();
-  for (std::size_t i = 0; i < cfg_.signals.size(); ++i) {
-    signals.push_back({{"name", cfg_.signals[i].name},
-                       {"value", frame.values[static_cast<Eigen::Index>(i)]},
-                       {"state", to_string(frame.state[i])}});
-  }
-  j["signals"] = signals;
-  j["counters"] = {{"packets", c.packets.load()},
-                   {"answers", c.answers.load()},
-                   {"late_answers", c.late.load()},
-                   {"lost_packets", c.lost.load()},
-                   {"foreign_packets", c.foreign.load()},
-                   {"malformed_packets", c.malformed.load()},
-                   {"send_errors", c.send_errors.load()},
-                   {"restarts", c.restarts.load()},
-                   {"stale_packets", c.stale.load()},
-                   {"duplicate_packets", c.duplicates.load()},
-                   {"out_of_sequence_packets", c.out_of_sequence.load()},
-                   {"opening_packets", c.opening.load()},
-                   {"bad_value_packets", c.bad_values.load()},
-                   {"silences", c.silences.load()},
-                   {"resumed", c.resumed.load()},
-                   {"ring_drops", pipeline_->ring_drops()},
-                   {"training_drops", pipeline_->training_drops()},
-                   {"telemetry_drops", telemetry_->drops(*pipeline_)},
-                   {"telemetry_cycles", telemetry_->cycles_published()},
-                   {"compute_overruns", pipeline_->compute_overruns()},
-                   {"acquisition_overruns", pipeline_->acquisition_overruns()},
-                   {"udp_stream", udp_stream_json()}};
   j["latency"] = {{"answer", latency_json(pipeline_->answer_latency())},
                   {"compute", latency_json(pipeline_->compute_latency())},
                   {"acquisition_jitter", latency_json(pipeline_->acquisition_jitter())}};
@@ -344,18 +256,9 @@ std::string Daemon::handle(const std::string& request) {
 }
 
 std::string Daemon::variant_name(std::uint32_t variant) const {
-  if (variant == kFullModelVariant) {
-    return "the full model";
-  }
-  if (variant == kMaskModelVariant) {
-    return "the model re-solved for the lost signals";
-  }
-  if (variant == kNoModelVariant) {
-    return "no model (waiting for a re-solve)";
-  }
-  const std::size_t i = variant - 1U;
-  return "the model without " +
-         (model_ && i < model_->signals.size() ? model_->signals[i] : std::to_string(i));
+  return model_variant_name(
+      static_cast<std::uint8_t>(variant),
+      model_ ? std::span<const std::string>(model_->signals) : std::span<const std::string>());
 }
 
 void Daemon::log_events() {
@@ -373,7 +276,8 @@ void Daemon::log_events() {
     nlohmann::json h = {{"ipoc", e.value}, {"t_ns", e.at_ns}};
     switch (e.kind) {
       case rt::RtEvent::Kind::kModelSwitch:
-        std::cerr << "mposd: IPOC " << e.value << ": switched to " << variant_name(e.code) << "\n";
+        std::cerr << "mposd: IPOC " << e.value << ": switched to model " << variant_name(e.code)
+                  << "\n";
         h["event"] = "model_switch";
         h["variant"] = variant_name(e.code);
         h["invalid_mask"] = e.mask;

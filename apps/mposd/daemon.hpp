@@ -57,10 +57,10 @@ class Daemon {
   // Two or more signals invalid at once: solve J without them from the trace and swap it in.
   void poll_signal_mask();
   nlohmann::json model_json() const;
-  nlohmann::json udp_stream_json() const;  // the UDP stream's counters; null without a stream
   void publish_telemetry();
+  // The one status record: the `status` reply and the DDS Status are both made from it.
   telemetry::StatusRecord status_record();
-  std::string variant_name(std::uint32_t variant) const;
+  std::string variant_name(std::uint32_t variant) const;  // hal/model_variant.hpp's name
   FaultContext fault_context() const;
 
   config::DaemonConfig cfg_;

@@ -1,10 +1,12 @@
-// What mposd publishes besides the per-cycle samples: the status and the latency statistics of
-// each period, built on the main loop (the only reader of the RT side's views).
+// What mposd publishes besides the per-cycle samples: the status record (its `status` reply is
+// made from the same record) and the latency statistics of each period, built on the main loop
+// (the only reader of the RT side's views).
 
 #include <bit>
 
 #include "daemon.hpp"
 #include "mpos/hal/clock.hpp"
+#include "mpos/hal/dof.hpp"
 
 namespace mpos::daemon {
 
@@ -45,12 +47,24 @@ telemetry::StatusRecord Daemon::status_record() {
   s.state = static_cast<std::uint8_t>(cmd.state);
   s.state_name = rt::to_string(cmd.state);
   s.fault = static_cast<std::uint8_t>(cmd.fault);
+  s.fault_name = rt::to_string(cmd.fault);
   s.fault_detail = cmd.fault_detail;
-  s.fault_text = cmd.fault == rt::FaultCode::kNone
-                     ? std::string(rt::to_string(cmd.fault))
-                     : fault_text(cmd.fault, cmd.fault_detail, fault_context());
+  if (cmd.fault != rt::FaultCode::kNone) {
+    s.fault_text = fault_text(cmd.fault, cmd.fault_detail, fault_context());
+  }
+  if (cmd.fault == rt::FaultCode::kUnobservable) {
+    s.fault_dof = std::string(dof_name(static_cast<Dof>(cmd.fault_detail)));
+  }
   s.model_id = model_path_;
   s.model_version = static_cast<std::uint32_t>(model_version_);
+  s.model_variant = cmd.model_variant;
+  s.model_variant_name = variant_name(cmd.model_variant);
+  s.ipoc = cmd.ipoc;
+  for (std::size_t i = 0; model_ && i < model_->signals.size(); ++i) {
+    if ((cmd.invalid_mask >> i) & 1U) {
+      s.invalid_signals.push_back(model_->signals[i]);
+    }
+  }
   if (active_) {
     for (std::uint32_t i = 0; i < active_->signals; ++i) {
       s.signal_mask |= std::uint64_t{1} << active_->frame_index[i];
@@ -60,6 +74,16 @@ telemetry::StatusRecord Daemon::status_record() {
     s.signals.push_back({cfg_.signals[i].name, frame.values[static_cast<Eigen::Index>(i)],
                          static_cast<std::uint8_t>(frame.state[i])});
   }
+  for (std::size_t d = 0; d < kMaxDofs; ++d) {
+    const auto k = static_cast<Eigen::Index>(d);
+    s.delta_r[d] = cmd.delta_r[k];
+    s.offset[d] = cmd.offset[k];
+    s.robot.applied[d] = cmd.robot_applied[k];
+  }
+  s.robot.at_ipoc = cmd.ipoc;
+  s.robot.link_fault = rt::to_string(cmd.link_fault);
+  s.robot.period_ms = static_cast<double>(c.period_ns.load()) * 1e-6;
+  s.robot.delay = c.delay.load();
   telemetry::StatusCounters& k = s.counters;
   k.packets = c.packets.load();
   k.answers = c.answers.load();
@@ -74,6 +98,18 @@ telemetry::StatusRecord Daemon::status_record() {
   k.compute_overruns = pipeline_->compute_overruns();
   k.acquisition_overruns = pipeline_->acquisition_overruns();
   k.telemetry_drops = telemetry_->drops(*pipeline_);
+  k.stale = c.stale.load();
+  k.duplicates = c.duplicates.load();
+  k.out_of_sequence = c.out_of_sequence.load();
+  k.opening = c.opening.load();
+  k.bad_values = c.bad_values.load();
+  k.resumed = c.resumed.load();
+  k.training_drops = pipeline_->training_drops();
+  k.telemetry_cycles = telemetry_->cycles_published();
+  for (std::size_t i = 0; i < acquisition_.source_count(); ++i) {
+    const SignalSource& source = acquisition_.source(i);
+    s.sources.push_back({std::string(source.kind()), source.source_counters()});
+  }
   s.robot_connected = pipeline_->link_connected();
   return s;
 }

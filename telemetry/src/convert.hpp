@@ -29,6 +29,8 @@ struct OutgoingCycle {
 struct OutgoingStatus {
   mpos_telemetry_Status sample{};
   std::array<mpos_telemetry_SignalHealth, kMaxSignals> signals{};
+  std::array<mpos_telemetry_Name, kMaxSignals> invalid_signals{};
+  std::array<mpos_telemetry_SourceCounters, kMaxSources> sources{};
 };
 
 struct OutgoingTraining {

@@ -67,10 +67,16 @@ void from_dds(const mpos_telemetry_Status& in, StatusRecord& out) {
   out.state = in.state;
   out.state_name = name_of(in.state_name);
   out.fault = in.fault;
+  out.fault_name = name_of(in.fault_name);
   out.fault_detail = in.fault_detail;
   out.fault_text = name_of(in.fault_text);
+  out.fault_dof = name_of(in.fault_dof);
   out.model_id = name_of(in.model_id);
   out.model_version = in.model_version;
+  out.model_variant = in.model_variant;
+  out.model_variant_name = name_of(in.model_variant_name);
+  out.ipoc = in.ipoc;
+  out.invalid_signals = names(in.invalid_signals, kMaxSignals);
   out.signal_mask = in.signal_mask;
   const std::size_t n = length(in.signals, kMaxSignals);
   out.signals.resize(n);
@@ -78,12 +84,44 @@ void from_dds(const mpos_telemetry_Status& in, StatusRecord& out) {
     const mpos_telemetry_SignalHealth& h = in.signals._buffer[i];
     out.signals[i] = SignalHealth{name_of(h.name), h.value, h.state};
   }
+  std::copy(std::begin(in.delta_r), std::end(in.delta_r), out.delta_r.begin());
+  std::copy(std::begin(in.offset), std::end(in.offset), out.offset.begin());
+  std::copy(std::begin(in.robot.applied), std::end(in.robot.applied), out.robot.applied.begin());
+  out.robot.at_ipoc = in.robot.at_ipoc;
+  out.robot.link_fault = name_of(in.robot.link_fault);
+  out.robot.period_ms = in.robot.period_ms;
+  out.robot.delay = in.robot.delay;
+  // Every field, in order: a counter missing here is a missing-initializer error.
   const mpos_telemetry_Counters& c = in.counters;
-  out.counters = StatusCounters{c.packets,        c.answers,          c.late,
-                                c.lost,           c.foreign,          c.malformed,
-                                c.send_errors,    c.restarts,         c.silences,
-                                c.ring_drops,     c.compute_overruns, c.acquisition_overruns,
-                                c.telemetry_drops};
+  out.counters = StatusCounters{c.packets,
+                                c.answers,
+                                c.late,
+                                c.lost,
+                                c.foreign,
+                                c.malformed,
+                                c.send_errors,
+                                c.restarts,
+                                c.silences,
+                                c.ring_drops,
+                                c.compute_overruns,
+                                c.acquisition_overruns,
+                                c.telemetry_drops,
+                                c.stale,
+                                c.duplicates,
+                                c.out_of_sequence,
+                                c.opening,
+                                c.bad_values,
+                                c.resumed,
+                                c.training_drops,
+                                c.telemetry_cycles};
+  const std::size_t sources = length(in.sources, kMaxSources);
+  out.sources.resize(sources);
+  for (std::size_t i = 0; i < sources; ++i) {
+    const mpos_telemetry_SourceCounters& from = in.sources._buffer[i];
+    out.sources[i] = SourceStatus{
+        name_of(from.kind),
+        SourceCounters{from.received, from.malformed, from.lost, from.stale, from.foreign}};
+  }
   out.robot_connected = in.robot_connected;
 }
 

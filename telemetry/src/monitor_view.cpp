@@ -101,14 +101,14 @@ std::string signal_name(const StatusRecord& status, std::size_t i) {
   return "s" + std::to_string(i);
 }
 
+// The variant's name (hal/model_variant.hpp), with the Status's signal names.
 std::string variant_text(const StatusRecord& status, std::uint8_t variant) {
-  if (variant == kModelFull) {
-    return "full model";
+  std::vector<std::string> names;
+  names.reserve(status.signals.size());
+  for (std::size_t i = 0; i < status.signals.size(); ++i) {
+    names.push_back(signal_name(status, i));
   }
-  if (variant == kModelOtherMask) {
-    return "reduced model (other mask)";
-  }
-  return "without " + signal_name(status, static_cast<std::size_t>(variant - 1));
+  return "model " + model_variant_name(variant, names);
 }
 
 // The bar of one DOF: `cells` (odd) characters between brackets.
@@ -196,28 +196,23 @@ void latency_section(Frame& f, const LatencyRecord* latency) {
   }
 }
 
-void counter_section(Frame& f, const StatusCounters& c) {
+void counter_section(Frame& f, const StatusRecord& status) {
   f.line("counters");
-  const std::vector<std::pair<const char*, std::uint64_t>> values{
-      {"packets", c.packets},
-      {"answers", c.answers},
-      {"late", c.late},
-      {"lost", c.lost},
-      {"foreign", c.foreign},
-      {"malformed", c.malformed},
-      {"send_errors", c.send_errors},
-      {"restarts", c.restarts},
-      {"silences", c.silences},
-      {"ring_drops", c.ring_drops},
-      {"compute_overruns", c.compute_overruns},
-      {"acquisition_overruns", c.acquisition_overruns},
-      {"telemetry_drops", c.telemetry_drops}};
   std::vector<std::pair<std::string, std::string>> items;
-  items.reserve(values.size());
-  for (const auto& [name, value] : values) {
-    items.emplace_back(name, std::to_string(value));
+  items.reserve(kStatusCounterNames.size());
+  for (const CounterName& c : kStatusCounterNames) {
+    items.emplace_back(c.name, std::to_string(status.counters.*c.value));
   }
   f.items(items);
+  for (const SourceStatus& s : status.sources) {
+    f.line("source " + s.kind);
+    const SourceCounters& k = s.counters;
+    f.items({{"received", std::to_string(k.received)},
+             {"malformed", std::to_string(k.malformed)},
+             {"lost", std::to_string(k.lost)},
+             {"stale", std::to_string(k.stale)},
+             {"foreign", std::to_string(k.foreign)}});
+  }
 }
 
 }  // namespace
@@ -253,7 +248,7 @@ std::string render_monitor(const StatusRecord& status, const LatencyRecord* late
   f.line("");
   latency_section(f, latency);
   f.line("");
-  counter_section(f, status.counters);
+  counter_section(f, status);
   return f.finish();
 }
 

@@ -8,6 +8,10 @@
 
 namespace mpos::telemetry::detail {
 
+// The IDL's Counters and StatusCounters hold the same counters (the initializers below check
+// their order and number).
+static_assert(sizeof(mpos_telemetry_Counters) == sizeof(StatusCounters));
+
 namespace {
 
 template <typename Seq, typename T>
@@ -49,7 +53,8 @@ bool to_dds(const CycleRecord& in, const std::string& daemon, OutgoingCycle& out
 }
 
 bool to_dds(const StatusRecord& in, const std::string& daemon, OutgoingStatus& out) noexcept {
-  if (in.signals.size() > kMaxSignals) {
+  if (in.signals.size() > kMaxSignals || in.invalid_signals.size() > kMaxSignals ||
+      in.sources.size() > kMaxSources) {
     return false;
   }
   mpos_telemetry_Status& s = out.sample;
@@ -58,10 +63,19 @@ bool to_dds(const StatusRecord& in, const std::string& daemon, OutgoingStatus& o
   s.state = in.state;
   copy_name(s.state_name, in.state_name);
   s.fault = in.fault;
+  copy_name(s.fault_name, in.fault_name);
   s.fault_detail = in.fault_detail;
   copy_name(s.fault_text, in.fault_text);
+  copy_name(s.fault_dof, in.fault_dof);
   copy_name(s.model_id, in.model_id);
   s.model_version = in.model_version;
+  s.model_variant = in.model_variant;
+  copy_name(s.model_variant_name, in.model_variant_name);
+  s.ipoc = in.ipoc;
+  for (std::size_t i = 0; i < in.invalid_signals.size(); ++i) {
+    copy_name(out.invalid_signals[i], in.invalid_signals[i]);
+  }
+  point(s.invalid_signals, out.invalid_signals.data(), in.invalid_signals.size());
   s.signal_mask = in.signal_mask;
   for (std::size_t i = 0; i < in.signals.size(); ++i) {
     mpos_telemetry_SignalHealth& h = out.signals[i];
@@ -70,12 +84,47 @@ bool to_dds(const StatusRecord& in, const std::string& daemon, OutgoingStatus& o
     h.state = in.signals[i].state;
   }
   point(s.signals, out.signals.data(), in.signals.size());
+  std::copy(in.delta_r.begin(), in.delta_r.end(), std::begin(s.delta_r));
+  std::copy(in.offset.begin(), in.offset.end(), std::begin(s.offset));
+  std::copy(in.robot.applied.begin(), in.robot.applied.end(), std::begin(s.robot.applied));
+  s.robot.at_ipoc = in.robot.at_ipoc;
+  copy_name(s.robot.link_fault, in.robot.link_fault);
+  s.robot.period_ms = in.robot.period_ms;
+  s.robot.delay = in.robot.delay;
+  // Every field, in order: a counter missing here is a missing-initializer error.
   const StatusCounters& c = in.counters;
-  s.counters = mpos_telemetry_Counters{c.packets,        c.answers,          c.late,
-                                       c.lost,           c.foreign,          c.malformed,
-                                       c.send_errors,    c.restarts,         c.silences,
-                                       c.ring_drops,     c.compute_overruns, c.acquisition_overruns,
-                                       c.telemetry_drops};
+  s.counters = mpos_telemetry_Counters{c.packets,
+                                       c.answers,
+                                       c.late,
+                                       c.lost,
+                                       c.foreign,
+                                       c.malformed,
+                                       c.send_errors,
+                                       c.restarts,
+                                       c.silences,
+                                       c.ring_drops,
+                                       c.compute_overruns,
+                                       c.acquisition_overruns,
+                                       c.telemetry_drops,
+                                       c.stale,
+                                       c.duplicates,
+                                       c.out_of_sequence,
+                                       c.opening,
+                                       c.bad_values,
+                                       c.resumed,
+                                       c.training_drops,
+                                       c.telemetry_cycles};
+  for (std::size_t i = 0; i < in.sources.size(); ++i) {
+    const SourceStatus& from = in.sources[i];
+    mpos_telemetry_SourceCounters& to = out.sources[i];
+    copy_name(to.kind, from.kind);
+    to.received = from.counters.received;
+    to.malformed = from.counters.malformed;
+    to.lost = from.counters.lost;
+    to.stale = from.counters.stale;
+    to.foreign = from.counters.foreign;
+  }
+  point(s.sources, out.sources.data(), in.sources.size());
   s.robot_connected = in.robot_connected;
   return true;
 }

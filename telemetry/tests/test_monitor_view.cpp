@@ -161,4 +161,17 @@ TEST(TelemetryMonitor, WithoutCyclesOrLatency) {
 }
 
 }  // namespace
+TEST(TelemetryMonitor, ShowsEveryStatusCounterAndEverySourceByName) {
+  const StatusRecord status = testing::make_status();
+  const std::string f = render_monitor(status, nullptr, {}, 0.05, 0.05, 100);
+  for (const CounterName& c : kStatusCounterNames) {
+    EXPECT_THAT(f, HasSubstr(std::string(c.name) + " " + std::to_string(status.counters.*c.value)))
+        << c.name;
+  }
+  EXPECT_THAT(f, HasSubstr("source udp"));
+  EXPECT_THAT(f, HasSubstr("source rsi"));
+  EXPECT_THAT(f, HasSubstr("received 500"));
+  EXPECT_THAT(f, HasSubstr("stale 3"));
+}
+
 }  // namespace mpos::telemetry

@@ -97,14 +97,24 @@ inline StatusRecord make_status(std::int64_t t_ns = 123'456'789) {
   s.state = 2;
   s.state_name = "tracking";
   s.fault = 3;
+  s.fault_name = "timeout";
   s.fault_detail = 1;
   s.fault_text = "signal s2 invalid: timeout";
+  s.fault_dof = "Y";
   s.model_id = "cell4-2024-05-01";
   s.model_version = 7;
+  s.model_variant = 3;
+  s.model_variant_name = "without cam_x";
+  s.ipoc = 4242;
+  s.invalid_signals = {"cam_x", "cam_y"};
   s.signal_mask = 0b1011;
   s.signals = {
       {"laser_left", 12.5, 0}, {"laser_right", -3.25, 0}, {"cam_x", 0.0, 2}, {"cam_y", 1e-7, 0}};
-  s.counters = {1000, 999, 3, 1, 2, 4, 5, 6, 7, 8, 9, 10, 11};
+  s.delta_r = {0.5, -0.25, 0.125, 0.0, 1e-3, -2.0};
+  s.offset = {1.5, 2.5, -3.5, 0.25, 0.0, 0.75};
+  s.robot = {{1.0, 2.0, 3.0, 0.1, 0.2, 0.3}, 4240, "none", 4.0, 17};
+  s.counters = {1000, 999, 3, 1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19};
+  s.sources = {{"udp", {500, 1, 2, 3, 4}}, {"rsi", {999, 0, 0, 0, 0}}};
   s.robot_connected = true;
   return s;
 }

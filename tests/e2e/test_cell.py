@@ -124,7 +124,7 @@ def failure(bin_dir, tmp, port):
         true_error_ok(s["program"], "s4 killed mid-positioning")
         killed_at = next(x["fault_since_ipoc"] for x in s["sensors"] if x["name"] == "s4")
         st = cell.status()
-        switch = history_event(st, "model_switch", variant="the model without s4")
+        switch = history_event(st, "model_switch", variant="without s4")
         check(switch is not None, "mposd switched to the model without s4")
         if switch:
             # The tag is gone from the packet at `killed_at` (a dead sensor reads 0: out of

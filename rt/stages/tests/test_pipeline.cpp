@@ -39,7 +39,7 @@ class CountingSource final : public SignalSource {
     frame.state[0] = SignalState::kValid;
     polls_.fetch_add(1);
   }
-  SourceCounters source_counters() const noexcept override { return {polls_.load(), 0, 0, 0}; }
+  SourceCounters source_counters() const noexcept override { return {polls_.load(), 0, 0, 0, 0}; }
   std::uint64_t polls() const { return polls_.load(); }
 
  private:

@@ -11,10 +11,11 @@
 
 namespace mpos {
 
-// What one source has received, in the same four counts whatever the bus: `received` messages
+// What one source has received, in the same five counts whatever the bus: `received` messages
 // it took (datagrams, CAN frames, images, packets, trace rows), `malformed` ones it could not
 // read, `lost` ones that never came (a gap in the sender's sequence), `stale` ones that came
-// after a newer one and were dropped. A source reports the counts that apply to it; the others
+// after a newer one and were dropped, `foreign` ones from a sender it does not read (dropped
+// unread). A source reports the counts that apply to it; the others
 // stay 0. Status and telemetry show one such record per source, so a new driver adds a source,
 // not fields.
 struct SourceCounters {
@@ -22,6 +23,7 @@ struct SourceCounters {
   std::uint64_t malformed = 0;
   std::uint64_t lost = 0;
   std::uint64_t stale = 0;
+  std::uint64_t foreign = 0;
 
   bool operator==(const SourceCounters&) const = default;
 };

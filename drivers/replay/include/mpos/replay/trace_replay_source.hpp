@@ -31,7 +31,7 @@ class TraceReplaySource final : public SignalSource {
   // received: rows played (a row skipped because polls came slower than the trace is not lost:
   // the source plays what is due now).
   SourceCounters source_counters() const noexcept override {
-    return {played_.load(std::memory_order_relaxed), 0, 0, 0};
+    return {played_.load(std::memory_order_relaxed), 0, 0, 0, 0};
   }
 
   std::size_t row() const noexcept { return row_; }

@@ -43,13 +43,13 @@ class UdpSignalSource final : public SignalSource {
   void poll(std::int64_t now_ns, SignalFrame& frame) noexcept override;
 
   const StreamCounters& counters() const noexcept { return counters_; }
-  // received: datagrams accepted (foreign ones are dropped unread, so they are not the
-  // source's: see counters()).
+  // received: datagrams accepted.
   SourceCounters source_counters() const noexcept override {
     return {counters_.datagrams.load(std::memory_order_relaxed),
             counters_.malformed.load(std::memory_order_relaxed),
             counters_.lost.load(std::memory_order_relaxed),
-            counters_.stale.load(std::memory_order_relaxed)};
+            counters_.stale.load(std::memory_order_relaxed),
+            counters_.foreign.load(std::memory_order_relaxed)};
   }
   net::Endpoint local() const { return socket_.local(); }
 

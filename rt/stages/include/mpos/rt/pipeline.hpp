@@ -96,7 +96,7 @@ class RsiTagSource final : public SignalSource {
   // received: robot packets it took the tags of, the newest at each poll (the RSI link counts
   // the malformed and lost ones).
   SourceCounters source_counters() const noexcept override {
-    return {received_.load(std::memory_order_relaxed), 0, 0, 0};
+    return {received_.load(std::memory_order_relaxed), 0, 0, 0, 0};
   }
 
  private:
