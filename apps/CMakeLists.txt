@@ -1,3 +1,4 @@
+add_subdirectory(version)
 add_subdirectory(mposd)
 add_subdirectory(mpos)
 add_subdirectory(mpos-tracegen)

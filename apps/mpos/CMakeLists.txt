@@ -21,7 +21,7 @@ target_compile_definitions(mpos_cli PRIVATE MPOS_PLOTS_DIR="${CMAKE_CURRENT_SOUR
                            MPOS_PYTHON3="${MPOS_PYTHON3}")
 
 add_executable(mpos main.cpp)
-target_link_libraries(mpos PRIVATE mpos_cli mpos_warnings)
+target_link_libraries(mpos PRIVATE mpos_cli mpos_version mpos_warnings)
 # The script next to the binary, refreshed whenever it changes.
 set(mpos_plot_script ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/plots/mpos_plot.py)
 add_custom_command(OUTPUT ${mpos_plot_script}

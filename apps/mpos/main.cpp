@@ -6,6 +6,7 @@
 #include "daemon_commands.hpp"
 #include "exit_codes.hpp"
 #include "monitor_command.hpp"
+#include "mpos/version.hpp"
 #include "plot_command.hpp"
 #include "record_command.hpp"
 #include "solve_command.hpp"
@@ -15,6 +16,8 @@ namespace {
 int run(int argc, char** argv) {
   CLI::App app{"mpos: multi-sensor positioning for industrial robots"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("mpos ") + mpos::kVersion);
+  app.footer(mpos::cli::exit_codes_help());
   mpos::cli::SolveArgs solve_args;
   CLI::App* solve = mpos::cli::add_solve_command(app, solve_args);
   mpos::cli::DaemonArgs daemon_args;
@@ -30,6 +33,8 @@ int run(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

@@ -24,7 +24,7 @@ target_link_libraries(mposd_core
   PRIVATE mpos_warnings)
 
 add_executable(mposd main.cpp)
-target_link_libraries(mposd PRIVATE mposd_core CLI11::CLI11 mpos_warnings)
+target_link_libraries(mposd PRIVATE mposd_core CLI11::CLI11 mpos_version mpos_warnings)
 
 if(MPOS_BUILD_TESTS)
   mpos_add_gtest(mposd_tests tests/test_daemon_config.cpp tests/test_control_socket.cpp

@@ -7,6 +7,7 @@
 
 #include "daemon.hpp"
 #include "mpos/training/file_error.hpp"
+#include "mpos/version.hpp"
 
 namespace {
 
@@ -20,6 +21,7 @@ int run(int argc, char** argv) {
   bool check_only = false;
   app.add_option("--config", config_file, "Configuration file (YAML)")->required();
   app.add_flag("--check", check_only, "Check the configuration and exit");
+  app.set_version_flag("--version", std::string("mposd ") + mpos::kVersion);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
