@@ -56,6 +56,35 @@ struct OutgoingFault {
 };
 
 // to_dds.cpp
+// The IDL's Counters and StatusCounters hold the same counters under the same names; this
+// copies them either way. Every field, in order: one left out here is a missing-initializer
+// error, and one missing in either struct does not compile.
+static_assert(sizeof(mpos_telemetry_Counters) == sizeof(StatusCounters));
+template <typename To, typename From>
+To convert_counters(const From& c) noexcept {
+  return To{c.packets,
+            c.answers,
+            c.late,
+            c.lost,
+            c.foreign,
+            c.malformed,
+            c.send_errors,
+            c.restarts,
+            c.silences,
+            c.ring_drops,
+            c.compute_overruns,
+            c.acquisition_overruns,
+            c.telemetry_drops,
+            c.stale,
+            c.duplicates,
+            c.out_of_sequence,
+            c.opening,
+            c.bad_values,
+            c.resumed,
+            c.training_drops,
+            c.telemetry_cycles};
+}
+
 bool to_dds(const CycleRecord& in, const std::string& daemon, OutgoingCycle& out) noexcept;
 bool to_dds(const StatusRecord& in, const std::string& daemon, OutgoingStatus& out) noexcept;
 bool to_dds(const TrainingRecord& in, const std::string& daemon, OutgoingTraining& out);

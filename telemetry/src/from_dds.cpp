@@ -91,29 +91,7 @@ void from_dds(const mpos_telemetry_Status& in, StatusRecord& out) {
   out.robot.link_fault = name_of(in.robot.link_fault);
   out.robot.period_ms = in.robot.period_ms;
   out.robot.delay = in.robot.delay;
-  // Every field, in order: a counter missing here is a missing-initializer error.
-  const mpos_telemetry_Counters& c = in.counters;
-  out.counters = StatusCounters{c.packets,
-                                c.answers,
-                                c.late,
-                                c.lost,
-                                c.foreign,
-                                c.malformed,
-                                c.send_errors,
-                                c.restarts,
-                                c.silences,
-                                c.ring_drops,
-                                c.compute_overruns,
-                                c.acquisition_overruns,
-                                c.telemetry_drops,
-                                c.stale,
-                                c.duplicates,
-                                c.out_of_sequence,
-                                c.opening,
-                                c.bad_values,
-                                c.resumed,
-                                c.training_drops,
-                                c.telemetry_cycles};
+  out.counters = convert_counters<StatusCounters>(in.counters);
   const std::size_t sources = length(in.sources, kMaxSources);
   out.sources.resize(sources);
   for (std::size_t i = 0; i < sources; ++i) {

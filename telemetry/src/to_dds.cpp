@@ -8,10 +8,6 @@
 
 namespace mpos::telemetry::detail {
 
-// The IDL's Counters and StatusCounters hold the same counters (the initializers below check
-// their order and number).
-static_assert(sizeof(mpos_telemetry_Counters) == sizeof(StatusCounters));
-
 namespace {
 
 template <typename Seq, typename T>
@@ -91,29 +87,7 @@ bool to_dds(const StatusRecord& in, const std::string& daemon, OutgoingStatus& o
   copy_name(s.robot.link_fault, in.robot.link_fault);
   s.robot.period_ms = in.robot.period_ms;
   s.robot.delay = in.robot.delay;
-  // Every field, in order: a counter missing here is a missing-initializer error.
-  const StatusCounters& c = in.counters;
-  s.counters = mpos_telemetry_Counters{c.packets,
-                                       c.answers,
-                                       c.late,
-                                       c.lost,
-                                       c.foreign,
-                                       c.malformed,
-                                       c.send_errors,
-                                       c.restarts,
-                                       c.silences,
-                                       c.ring_drops,
-                                       c.compute_overruns,
-                                       c.acquisition_overruns,
-                                       c.telemetry_drops,
-                                       c.stale,
-                                       c.duplicates,
-                                       c.out_of_sequence,
-                                       c.opening,
-                                       c.bad_values,
-                                       c.resumed,
-                                       c.training_drops,
-                                       c.telemetry_cycles};
+  s.counters = convert_counters<mpos_telemetry_Counters>(in.counters);
   for (std::size_t i = 0; i < in.sources.size(); ++i) {
     const SourceStatus& from = in.sources[i];
     mpos_telemetry_SourceCounters& to = out.sources[i];
