@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# mpos and mposd print "<name> <version>" for --version, the version CMake found at configure
-# time; and mpos --help lists every exit code apps/mpos/exit_codes.hpp defines.
-# Usage: test_version_and_help.sh <mpos> <mposd> <exit_codes.hpp> <expected version>
+# mpos and mposd print "<name> <version>" for --version, the version the build took from git
+# (version.txt beside the generated header); and mpos --help lists every exit code
+# apps/mpos/exit_codes.hpp defines.
+# Usage: test_version_and_help.sh <mpos> <mposd> <exit_codes.hpp> <version.txt>
 set -euo pipefail
 mpos=$1
 mposd=$2
 codes=$3
-version=$4
+version=$(cat "$4")
 fail() {
   echo "FAIL: $*" >&2
   exit 1

@@ -31,6 +31,7 @@ if(MPOS_BUILD_TESTS)
   target_link_libraries(fuzz_rsi_parser_replay PRIVATE mpos_rsi mpos_warnings)
   add_test(NAME rsi_fuzz_corpus_replay
            COMMAND fuzz_rsi_parser_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+  set_tests_properties(rsi_fuzz_corpus_replay PROPERTIES LABELS unit)
 endif()
 
 if(MPOS_BUILD_BENCHMARKS)
