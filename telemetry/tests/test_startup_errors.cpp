@@ -31,7 +31,7 @@ TEST(TelemetryStartup, UnknownConfigurationElementIsNamed) {
       R"(<CycloneDDS><Domain id="any"><General><NoSuchSetting>1</NoSuchSetting></General>)"
       R"(</Domain></CycloneDDS>)";
   const std::string msg = error_of(config);
-  EXPECT_THAT(msg, HasSubstr("domain 65"));
+  EXPECT_THAT(msg, HasSubstr("domain " + std::to_string(config.domain_id)));
   EXPECT_THAT(msg, HasSubstr("NoSuchSetting"));
   EXPECT_THAT(msg, HasSubstr("unknown element"));
 }
@@ -54,7 +54,8 @@ TEST(TelemetryStartup, OneDomainOneConfigurationPerProcess) {
   EXPECT_NO_THROW(const Subscriber same(config));
   config.dds_config_xml = "<CycloneDDS><Domain><General/></Domain></CycloneDDS>";
   const std::string msg = error_of(config);
-  EXPECT_THAT(msg, HasSubstr("domain 67 is already in use in this process"));
+  EXPECT_THAT(msg, HasSubstr("domain " + std::to_string(config.domain_id) +
+                             " is already in use in this process"));
 }
 
 TEST(TelemetryStartup, LoopbackConfigurationRestrictsToTheInterface) {

@@ -1,7 +1,8 @@
 #pragma once
-// Shared by the telemetry tests: configurations (each test its own domain id in 40–79, the
-// loopback interface, and a partition unique to the process, so concurrent runs on one machine
-// do not see each other's samples) and example records with every field set.
+// Shared by the telemetry tests: configurations (each test its own DDS domain, leased free at
+// run time by tests/support/test_lease.hpp, the loopback interface, and a partition unique to
+// the process, so concurrent runs on one machine do not see each other's samples) and example
+// records with every field set.
 
 #include <unistd.h>
 
@@ -13,10 +14,11 @@
 
 #include "mpos/telemetry/config.hpp"
 #include "mpos/telemetry/records.hpp"
+#include "test_lease.hpp"
 
 namespace mpos::telemetry::testing {
 
-// Domain ids, one per test.
+// What each test uses a domain for; test_config() leases a free domain id for each.
 enum Domain : std::uint32_t {
   kDomainRoundTripCycle = 40,
   kDomainRoundTripStatus = 41,
@@ -45,9 +47,9 @@ inline std::string unique_partition() {
   return "mpos-test-" + std::to_string(static_cast<long>(::getpid()));
 }
 
-inline TelemetryConfig test_config(std::uint32_t domain) {
+inline TelemetryConfig test_config(Domain purpose) {
   TelemetryConfig c;
-  c.domain_id = domain;
+  c.domain_id = mpos::test::domain_for(static_cast<int>(purpose));
   c.interface = "lo";
   c.partition = unique_partition();
   c.daemon_id = "test-daemon";

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <map>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -129,6 +130,17 @@ inline Lease lease_domain() {
     }
   }
   throw std::runtime_error("test lease: every DDS domain 1-49 is leased");
+}
+
+// The leased DDS domain this test process uses for `purpose` (a test's own name for one of
+// its domains): the same id for every call with the same purpose, a different one per purpose.
+inline std::uint32_t domain_for(int purpose) {
+  static std::map<int, Lease> leases;
+  auto it = leases.find(purpose);
+  if (it == leases.end()) {
+    it = leases.emplace(purpose, lease_domain()).first;
+  }
+  return static_cast<std::uint32_t>(it->second.value());
 }
 
 }  // namespace mpos::test

@@ -17,6 +17,7 @@
 #include "mpos/telemetry/publisher.hpp"
 #include "mpos/telemetry/record_csv.hpp"
 #include "mpos/telemetry/records.hpp"
+#include "test_lease.hpp"
 
 namespace mpos::cli::testing {
 namespace {
@@ -26,6 +27,8 @@ using telemetry::FaultRecord;
 using telemetry::Publisher;
 using telemetry::StatusRecord;
 
+// What each test uses a DDS domain for; config() and dds_args() lease a free id for each
+// (tests/support/test_lease.hpp).
 enum Domain : std::uint32_t {
   kDomainMonitorNobody = 80,
   kDomainRecord = 81,
@@ -38,17 +41,17 @@ const std::string kDaemon = "cli-test";
 
 std::string partition() { return "mpos-cli-test-" + std::to_string(static_cast<long>(::getpid())); }
 
-telemetry::TelemetryConfig config(std::uint32_t domain) {
+telemetry::TelemetryConfig config(Domain purpose) {
   telemetry::TelemetryConfig c;
-  c.domain_id = domain;
+  c.domain_id = mpos::test::domain_for(static_cast<int>(purpose));
   c.interface = "lo";
   c.partition = partition();
   c.daemon_id = kDaemon;
   return c;
 }
 
-std::vector<std::string> dds_args(std::uint32_t domain) {
-  return {"--domain",    std::to_string(domain),
+std::vector<std::string> dds_args(Domain purpose) {
+  return {"--domain",    std::to_string(mpos::test::domain_for(static_cast<int>(purpose))),
           "--interface", "lo",
           "--partition", partition(),
           "--daemon",    kDaemon};
@@ -114,7 +117,10 @@ TEST(Monitor, OnceWithNoPublisherExits1WithinItsTimeout) {
   EXPECT_GE(r.seconds, 1.9);
   EXPECT_LT(r.seconds, 8.0);  // the 2 s timeout, plus starting DDS
   EXPECT_NE(r.err.find("no status received within 2 s"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("DDS domain 80"), std::string::npos) << r.err;
+  EXPECT_NE(
+      r.err.find("DDS domain " + std::to_string(mpos::test::domain_for(kDomainMonitorNobody))),
+      std::string::npos)
+      << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
