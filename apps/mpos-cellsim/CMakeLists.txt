@@ -2,12 +2,17 @@
 # and the paper's Fig. 4 sensors (drivers/sim) — controlled through a Unix socket.
 add_library(mpos_cellsim_core STATIC
   cell_loop.cpp
+  cell_network.cpp
+  cellsim_types.cpp
   commands.cpp
   control_server.cpp
   csv_log.cpp
   net_faults.cpp
   rob_packet.cpp
   robot_monitor.cpp
+  robot_program.cpp
+  rsi_judge.cpp
+  sensor_sender.cpp
   stamped_receive.cpp
   status_json.cpp)
 target_include_directories(mpos_cellsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

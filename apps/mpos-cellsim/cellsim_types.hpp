@@ -48,9 +48,15 @@ struct CellSimConfig {
   sim::SimulatedCellConfig cell;
 };
 
+// `config` when it is usable; else throws std::invalid_argument saying what is wrong.
+const CellSimConfig& checked(const CellSimConfig& config);
+
 enum class ProgramState { kIdle, kHoming, kPositioning, kDone, kFault, kTimeout };
 
 std::string_view to_string(ProgramState state) noexcept;
+
+// "(x, y, z, a, b, c)" with 4 decimals, for the log.
+std::string pose_text(const PoseVector& p);
 
 struct Counters {
   std::uint64_t packets = 0;           // <Rob> packets that went on the wire
