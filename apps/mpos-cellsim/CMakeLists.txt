@@ -32,6 +32,7 @@ if(MPOS_BUILD_TESTS)
     tests/test_commands.cpp
     tests/test_net_faults.cpp
     tests/test_robot_monitor.cpp
+    tests/test_rsi_judge.cpp
     tests/test_cellsim_process.cpp
     LIBS mpos_cellsim_core)
   target_compile_definitions(cellsim_tests PRIVATE
