@@ -1,9 +1,10 @@
 # mposd, the daemon: configuration, the pipeline's assembly, the control socket.
 find_package(yaml-cpp REQUIRED)
-# The control socket on its own: the mpos CLI links only this.
-add_library(mpos_control STATIC control_socket.cpp)
-target_include_directories(mpos_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mpos_control PRIVATE mpos_warnings)
+# The control socket on its own (net::ControlServer under mposd's name): the mpos CLI links only
+# this.
+add_library(mpos_control INTERFACE)
+target_include_directories(mpos_control INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mpos_control INTERFACE mpos_net)
 
 add_library(mposd_core STATIC
   active_model_builder.cpp

@@ -1,4 +1,10 @@
 # UDP sockets for the RT links (RSI, the signal stream): bound at start, non-allocating after.
-add_library(mpos_net src/udp_socket.cpp)
+# The Unix control server of mposd and mpos-cellsim (non-RT: driven from their main loops).
+add_library(mpos_net src/udp_socket.cpp src/control_server.cpp)
 target_include_directories(mpos_net PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mpos_net PRIVATE mpos_warnings)
+
+if(MPOS_BUILD_TESTS)
+  # Real Unix sockets in a fresh temporary directory per case.
+  mpos_add_gtest(net_control_server_tests tests/test_control_server.cpp LIBS mpos_net)
+endif()

@@ -1,349 +1,71 @@
-// The control socket over real Unix sockets: what it replaces at its path, and that no client,
-// however slow, holds up another one or the main loop that serves them.
-
-#include <gtest/gtest.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <unistd.h>
-
-#include <chrono>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <future>
-#include <sstream>
-#include <stdexcept>
-#include <string>
-#include <thread>
+// mposd's control socket: the shared control server (drivers/net/tests/test_control_server.cpp
+// tests it on its own) with the configured permissions, mposd's name in what it says, and the
+// mpos CLI's client.
 
 #include "control_socket.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <future>
+#include <stdexcept>
+#include <string>
+
+#include "temp_dir.hpp"
 
 namespace mpos::daemon {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
-// A client's end, opened by hand so the tests decide when (or whether) it talks and reads.
-class RawClient {
- public:
-  explicit RawClient(const std::string& path) {
-    fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
-    if (fd_ < 0 || ::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
-      throw std::runtime_error("cannot connect to " + path + ": " + std::strerror(errno));
-    }
+std::string echo(const std::string& line) { return line == "ping" ? "pong" : "error: " + line; }
+
+// control_request, as the mpos CLI sends it, answered by `socket` on this thread.
+std::string request(ControlSocket& socket, const std::string& line) {
+  auto reply = std::async(std::launch::async, [&] { return control_request(socket.path(), line); });
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);  // liveness
+  while (reply.wait_for(std::chrono::seconds(0)) != std::future_status::ready &&
+         std::chrono::steady_clock::now() < give_up) {
+    socket.serve(10, echo);
   }
-  RawClient(const RawClient&) = delete;
-  RawClient& operator=(const RawClient&) = delete;
-  ~RawClient() { ::close(fd_); }
-
-  // Sends as much as the socket takes; false once the server has gone.
-  bool send_text(const std::string& text) const {
-    std::size_t done = 0;
-    while (done < text.size()) {
-      const ssize_t n = ::send(fd_, text.data() + done, text.size() - done, MSG_NOSIGNAL);
-      if (n <= 0) {
-        return false;
-      }
-      done += static_cast<std::size_t>(n);
-    }
-    return true;
-  }
-
-  // Whether the server sent something or closed the connection, without waiting.
-  bool heard_from_server() const {
-    pollfd p{fd_, POLLIN, 0};
-    return ::poll(&p, 1, 0) > 0;
-  }
-
-  // Reads until the server closes (or resets) the connection.
-  std::string read_to_end() const {
-    std::string text;
-    char buf[65536];
-    while (true) {
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 20000) <= 0) {  // a liveness bound, not a timing check
-        ADD_FAILURE() << "the server neither answered nor closed";
-        return text;
-      }
-      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) {
-        return text;
-      }
-      text.append(buf, static_cast<std::size_t>(n));
-    }
-  }
-
- private:
-  int fd_ = -1;
-};
-
-class ControlSocketTest : public ::testing::Test {
- protected:
-  ControlSocketTest()
-      : dir_(fs::temp_directory_path() /
-             ("mposd_ctl_" + std::to_string(::getpid()) + "_" +
-              ::testing::UnitTest::GetInstance()->current_test_info()->name())),
-        path_((dir_ / "s.sock").string()) {
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~ControlSocketTest() override { fs::remove_all(dir_); }
-
-  // Serves with `handler` until `done()` says so; false if it never does (a liveness bound of
-  // 20 s, far above what any case needs: the tests assert outcomes, not times).
-  template <typename Done>
-  static bool serve_until(ControlSocket& socket, const ControlSocket::Handler& handler, Done done) {
-    const auto give_up = Clock::now() + std::chrono::seconds(20);
-    while (!done()) {
-      if (Clock::now() > give_up) {
-        return false;
-      }
-      socket.serve(10, handler);
-    }
-    return true;
-  }
-
-  // control_request, as the mpos CLI sends it, answered by `socket` on this thread.
-  static std::string request(ControlSocket& socket, const ControlSocket::Handler& handler,
-                             const std::string& path, const std::string& line) {
-    auto reply = std::async(std::launch::async, [&] { return control_request(path, line); });
-    EXPECT_TRUE(serve_until(socket, handler, [&] {
-      return reply.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
-    }));
-    return reply.get();
-  }
-
-  static std::string echo(const std::string& line) {
-    if (line == "ping") {
-      return "pong";
-    }
-    return "error: unknown request '" + line + "'";
-  }
-
-  fs::path dir_;
-  std::string path_;
-};
-
-ControlLimits patient() {
-  ControlLimits l;
-  l.deadline_ms = 600000;  // no client is dropped for being slow while the test looks
-  return l;
+  return reply.get();
 }
 
-TEST_F(ControlSocketTest, AnswersTheCliClient) {
-  ControlSocket socket(path_, 0660);
-  EXPECT_EQ(request(socket, echo, path_, "ping"), "pong\n");
-  EXPECT_EQ(request(socket, echo, path_, "nope"), "error: unknown request 'nope'\n");
-  EXPECT_EQ((fs::status(path_).permissions() & fs::perms::all),
+TEST(MposdControlSocket, AnswersTheCliClientWithTheConfiguredPermissions) {
+  const test::TempDir dir("mposd-ctl");
+  ControlSocket socket((dir / "s.sock").string(), 0660);
+  EXPECT_EQ(request(socket, "ping"), "pong\n");
+  EXPECT_EQ(request(socket, "nope"), "error: nope\n");
+  EXPECT_EQ((fs::status(dir / "s.sock").permissions() & fs::perms::all),
             fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
                 fs::perms::group_write);
 }
 
-TEST_F(ControlSocketTest, ReplacesAStaleSocket) {
-  {
-    // A socket file left behind by a crash: bound, then closed without unlinking.
-    const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    std::memcpy(addr.sun_path, path_.c_str(), path_.size() + 1);
-    ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
-    ::close(fd);
-  }
-  ASSERT_TRUE(fs::is_socket(fs::symlink_status(path_)));
-  ControlSocket socket(path_, 0600);
-  EXPECT_EQ(request(socket, echo, path_, "ping"), "pong\n");
-}
-
-TEST_F(ControlSocketTest, RefusesALiveSocket) {
-  const ControlSocket first(path_, 0600);
+TEST(MposdControlSocket, TwoDaemonsNeverShareASocket) {
+  const test::TempDir dir("mposd-ctl");
+  const std::string path = (dir / "s.sock").string();
+  const ControlSocket first(path, 0600);
   try {
-    const ControlSocket second(path_, 0600);
+    const ControlSocket second(path, 0600);
     FAIL() << "two daemons on one socket";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("another mposd is already serving " + path_),
+    EXPECT_NE(std::string(e.what()).find("another mposd is already serving " + path),
               std::string::npos)
         << e.what();
   }
 }
 
-// mposd deleted whatever was at the path; only a stale socket may go.
-TEST_F(ControlSocketTest, RefusesAndKeepsAnythingThatIsNotASocket) {
-  const auto expect_refused = [&](const std::string& what) {
-    try {
-      const ControlSocket socket(path_, 0600);
-      ADD_FAILURE() << "replaced " << what;
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find(path_ + " holds " + what + ", not a socket"),
-                std::string::npos)
-          << e.what();
-    }
-  };
-  std::ofstream(path_) << "keep me";
-  expect_refused("a regular file");
-  std::ifstream in(path_);
-  std::stringstream kept;
-  kept << in.rdbuf();
-  EXPECT_EQ(kept.str(), "keep me");
-  fs::remove(path_);
-
-  fs::create_directory(path_);
-  expect_refused("a directory");
-  EXPECT_TRUE(fs::is_directory(path_));
-  fs::remove(path_);
-
-  std::ofstream(dir_ / "target") << "keep me too";
-  fs::create_symlink(dir_ / "target", path_);
-  expect_refused("a symbolic link");
-  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(path_)));
-  EXPECT_TRUE(fs::exists(dir_ / "target"));
-  fs::remove(path_);
-
-  fs::create_symlink(dir_ / "nowhere", path_);
-  expect_refused("a symbolic link");
-  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(path_)));
-}
-
-TEST_F(ControlSocketTest, NamesAPathThatCannotBeBound) {
-  EXPECT_THROW(ControlSocket((dir_ / "missing" / "s.sock").string(), 0600), std::runtime_error);
-  EXPECT_THROW(ControlSocket("/tmp/" + std::string(200, 'x'), 0600), std::runtime_error);
+TEST(MposdControlSocket, TheCliNamesADaemonThatIsNotThere) {
+  const test::TempDir dir("mposd-ctl");
+  const std::string path = (dir / "s.sock").string();
   try {
-    check_socket_path((dir_ / "missing" / "s.sock").string());
-    FAIL();
+    (void)control_request(path, "status");
+    FAIL() << "reached nobody";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("directory " + (dir_ / "missing").string()),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("cannot reach mposd at " + path), std::string::npos)
         << e.what();
   }
-}
-
-// The old loop read a client's request with a blocking wait: one silent client held up every
-// other client and the main loop's work.
-TEST_F(ControlSocketTest, ASilentClientDoesNotHoldUpAnother) {
-  ControlSocket socket(path_, 0600, patient());
-  const RawClient silent(path_);
-  ASSERT_TRUE(serve_until(socket, echo, [&] { return socket.clients() == 1; }));
-  // The main loop's calls keep returning while the silent client is in flight.
-  for (int i = 0; i < 5; ++i) {
-    EXPECT_EQ(socket.serve(10, echo), 0U);
-  }
-  EXPECT_EQ(request(socket, echo, path_, "ping"), "pong\n");
-  EXPECT_EQ(request(socket, echo, path_, "ping"), "pong\n");
-  // The silent one is still waited for, untouched.
-  EXPECT_FALSE(silent.heard_from_server());
-  EXPECT_EQ(socket.clients(), 1U);
-  // Once it speaks, it is answered.
-  ASSERT_TRUE(silent.send_text("ping\n"));
-  std::string reply;
-  auto read = std::async(std::launch::async, [&] { return silent.read_to_end(); });
-  ASSERT_TRUE(serve_until(socket, echo, [&] {
-    return read.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
-  }));
-  EXPECT_EQ(read.get(), "pong\n");
-}
-
-TEST_F(ControlSocketTest, SeveralClientsAreInFlightAtOnce) {
-  ControlSocket socket(path_, 0600, patient());
-  const RawClient a(path_);
-  const RawClient b(path_);
-  const RawClient c(path_);
-  ASSERT_TRUE(serve_until(socket, echo, [&] { return socket.clients() == 3; }));
-  // Each sends half a line; they finish in the reverse order.
-  for (const RawClient* x : {&a, &b, &c}) {
-    ASSERT_TRUE(x->send_text("pi"));
-  }
-  socket.serve(10, echo);
-  for (const RawClient* x : {&c, &b, &a}) {
-    ASSERT_TRUE(x->send_text("ng\n"));
-    ASSERT_TRUE(serve_until(socket, echo, [&] { return x->heard_from_server(); }));
-    EXPECT_EQ(x->read_to_end(), "pong\n");
-  }
-  EXPECT_EQ(socket.stats().answered, 3U);
-}
-
-// The old loop wrote the reply with blocking writes: a client that never read a reply larger
-// than the socket buffer stopped the main loop for good.
-TEST_F(ControlSocketTest, AClientThatNeverReadsDoesNotHoldUpAnother) {
-  const std::string big(8 << 20, 'j');
-  const ControlSocket::Handler handler = [&](const std::string& line) {
-    return line == "big" ? big : echo(line);
-  };
-  ControlSocket socket(path_, 0600, patient());
-  const RawClient lazy(path_);
-  ASSERT_TRUE(lazy.send_text("big\n"));
-  ASSERT_TRUE(serve_until(socket, handler, [&] { return socket.stats().answered == 1; }));
-  EXPECT_EQ(request(socket, handler, path_, "ping"), "pong\n");
-  EXPECT_EQ(socket.clients(), 1U);  // the lazy one, its reply still pending
-}
-
-TEST_F(ControlSocketTest, ClientsAreDroppedAtTheirDeadline) {
-  const std::string big(8 << 20, 'j');
-  const ControlSocket::Handler handler = [&](const std::string& line) {
-    return line == "big" ? big : echo(line);
-  };
-  ControlLimits limits;
-  limits.deadline_ms = 200;
-  ControlSocket socket(path_, 0600, limits);
-  const RawClient silent(path_);
-  const RawClient lazy(path_);
-  ASSERT_TRUE(lazy.send_text("big\n"));
-  ASSERT_TRUE(serve_until(socket, handler, [&] { return socket.stats().timed_out == 2; }));
-  EXPECT_EQ(socket.clients(), 0U);
-  EXPECT_EQ(silent.read_to_end(), "");               // closed without a word
-  EXPECT_LT(lazy.read_to_end().size(), big.size());  // cut off
-  EXPECT_EQ(request(socket, handler, path_, "ping"), "pong\n");
-}
-
-// The old loop read up to 64 KiB without a newline and handed all of it to the handler.
-TEST_F(ControlSocketTest, AnOversizedRequestLineDropsTheClient) {
-  std::size_t calls = 0;
-  const ControlSocket::Handler handler = [&](const std::string& line) {
-    ++calls;
-    return echo(line);
-  };
-  ControlSocket socket(path_, 0600, patient());
-  const RawClient flood(path_);
-  auto sent =
-      std::async(std::launch::async, [&] { return flood.send_text(std::string(1 << 20, 'x')); });
-  ASSERT_TRUE(serve_until(socket, handler, [&] { return socket.stats().oversized == 1; }));
-  EXPECT_FALSE(sent.get());  // the server stopped taking it
-  const std::string reply = flood.read_to_end();
-  EXPECT_TRUE(reply.empty() || reply == "error: request line longer than 4096 bytes\n") << reply;
-  EXPECT_EQ(calls, 0U);
-  EXPECT_EQ(socket.clients(), 0U);
-  // A line of exactly the limit is still a request.
-  EXPECT_EQ(request(socket, handler, path_, std::string(4096, 'y')),
-            "error: unknown request '" + std::string(4096, 'y') + "'\n");
-  EXPECT_EQ(calls, 1U);
-}
-
-TEST_F(ControlSocketTest, ClientsBeyondTheLimitAreTurnedAway) {
-  ControlLimits limits = patient();
-  limits.max_clients = 2;
-  ControlSocket socket(path_, 0600, limits);
-  const RawClient a(path_);
-  const RawClient b(path_);
-  ASSERT_TRUE(serve_until(socket, echo, [&] { return socket.clients() == 2; }));
-  const RawClient c(path_);
-  ASSERT_TRUE(serve_until(socket, echo, [&] { return socket.stats().refused == 1; }));
-  EXPECT_EQ(c.read_to_end(), "error: mposd is busy with other clients, try again\n");
-  EXPECT_EQ(socket.clients(), 2U);
-  ASSERT_TRUE(a.send_text("ping\n"));
-  ASSERT_TRUE(serve_until(socket, echo, [&] { return socket.clients() == 1; }));
-  EXPECT_EQ(a.read_to_end(), "pong\n");
-  EXPECT_EQ(request(socket, echo, path_, "ping"), "pong\n");
-}
-
-TEST_F(ControlSocketTest, AHandlerErrorBecomesAnErrorReply) {
-  ControlSocket socket(path_, 0600);
-  const ControlSocket::Handler handler = [](const std::string&) -> std::string {
-    throw std::runtime_error("status not available");
-  };
-  EXPECT_EQ(request(socket, handler, path_, "status"), "error: status not available\n");
 }
 
 }  // namespace

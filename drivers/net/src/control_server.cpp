@@ -1,4 +1,4 @@
-#include "control_socket.hpp"
+#include "mpos/net/control_server.hpp"
 
 #include <poll.h>
 #include <sys/socket.h>
@@ -13,16 +13,20 @@
 #include <filesystem>
 #include <stdexcept>
 
-namespace mpos::daemon {
+namespace mpos::net {
 
 namespace {
 
 sockaddr_un address_of(const std::string& path) {
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
-  if (path.empty() || path.size() >= sizeof addr.sun_path) {
-    throw std::runtime_error("control socket path '" + path + "' is empty or longer than " +
-                             std::to_string(sizeof addr.sun_path - 1) + " characters");
+  if (path.empty()) {
+    throw std::runtime_error("control socket path is empty");
+  }
+  if (path.size() >= sizeof addr.sun_path) {
+    throw std::runtime_error("control socket path '" + path + "' has " +
+                             std::to_string(path.size()) + " characters; a Unix socket address " +
+                             "holds at most " + std::to_string(sizeof addr.sun_path - 1));
   }
   std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
   return addr;
@@ -32,29 +36,10 @@ sockaddr_un address_of(const std::string& path) {
   throw std::runtime_error(what + " " + path + ": " + std::strerror(errno));
 }
 
-// Reads until EOF or the deadline; with `one_line`, also stops at a newline (a request, capped
-// at 64 KiB). A reply is read whole: it may span lines (JSON).
-std::string read_text(int fd, int timeout_ms, bool one_line) {
-  std::string text;
-  char buf[4096];
-  while (!one_line || (text.find('\n') == std::string::npos && text.size() < 65536)) {
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, timeout_ms) <= 0) {
-      break;
-    }
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n <= 0) {
-      break;
-    }
-    text.append(buf, static_cast<std::size_t>(n));
-  }
-  return text;
-}
-
 void write_all(int fd, const std::string& text) {
   std::size_t done = 0;
   while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    const ssize_t n = ::send(fd, text.data() + done, text.size() - done, MSG_NOSIGNAL);
     if (n <= 0) {
       if (n < 0 && errno == EINTR) {
         continue;
@@ -130,21 +115,21 @@ void check_socket_path(const std::string& path) {
   }
   if (::lstat(path.c_str(), &st) == 0 && !S_ISSOCK(st.st_mode)) {
     throw std::runtime_error("control socket path " + path + " holds " + kind_of(st.st_mode) +
-                             ", not a socket; mposd replaces only a stale socket (remove it or "
+                             ", not a socket; only a stale socket is replaced (remove it or "
                              "choose another path)");
   }
 }
 
-ControlSocket::ControlSocket(std::string path, int mode, ControlLimits limits)
-    : path_(std::move(path)), limits_(limits) {
+ControlServer::ControlServer(std::string path, std::string owner, int mode, ControlLimits limits)
+    : path_(std::move(path)), owner_(std::move(owner)), limits_(limits) {
   check_socket_path(path_);
   const sockaddr_un addr = address_of(path_);
   struct stat st {};
   if (::lstat(path_.c_str(), &st) == 0) {
     // A socket (check_socket_path let nothing else through); nobody answering on it means it is
-    // left over from a crash: replace it.
+    // left over from a killed run: replace it.
     if (socket_is_live(addr, path_)) {
-      throw std::runtime_error("another mposd is already serving " + path_);
+      throw std::runtime_error("another " + owner_ + " is already serving " + path_);
     }
     if (::unlink(path_.c_str()) != 0 && errno != ENOENT) {
       fail("cannot remove the stale control socket", path_);
@@ -161,7 +146,8 @@ ControlSocket::ControlSocket(std::string path, int mode, ControlLimits limits)
     errno = err;
     fail("cannot bind the control socket", path_);
   }
-  if (::chmod(path_.c_str(), static_cast<mode_t>(mode)) != 0 || ::listen(fd_, 16) != 0) {
+  if ((mode >= 0 && ::chmod(path_.c_str(), static_cast<mode_t>(mode)) != 0) ||
+      ::listen(fd_, 16) != 0) {
     const int err = errno;
     ::close(fd_);
     fd_ = -1;
@@ -171,7 +157,7 @@ ControlSocket::ControlSocket(std::string path, int mode, ControlLimits limits)
   }
 }
 
-ControlSocket::~ControlSocket() {
+ControlServer::~ControlServer() {
   for (const Client& c : clients_) {
     ::close(c.fd);
   }
@@ -181,38 +167,48 @@ ControlSocket::~ControlSocket() {
   }
 }
 
-std::size_t ControlSocket::serve(int timeout_ms, const Handler& handle) {
+std::size_t ControlServer::serve(int timeout_ms, const Handler& handle) {
   std::int64_t now = steady_ms();
   std::int64_t wait = std::max(timeout_ms, 0);
   poll_.clear();
   poll_.push_back(pollfd{fd_, POLLIN, 0});
   for (const Client& c : clients_) {
+    if (c.pending) {
+      // No events asked for: poll still tells when the client has hung up.
+      wait = std::min<std::int64_t>(wait, limits_.pending_poll_ms);
+      poll_.push_back(pollfd{c.fd, 0, 0});
+      continue;
+    }
     wait = std::min(wait, std::max<std::int64_t>(c.deadline_ms - now, 0));
     poll_.push_back(pollfd{c.fd, static_cast<short>(c.replying ? POLLOUT : POLLIN), 0});
   }
   const int ready = ::poll(poll_.data(), poll_.size(), static_cast<int>(wait));
   now = steady_ms();
   std::size_t answered = 0;
-  if (ready > 0) {
-    // poll_[i + 1] is clients_[i]: new clients are only appended after this pass.
-    for (std::size_t i = 0; i < clients_.size(); ++i) {
-      if (poll_[i + 1].revents == 0) {
-        continue;
-      }
-      Client& c = clients_[i];
-      if (c.replying) {
-        write_reply(c);
-      } else if (read_request(c, handle, now)) {
+  // poll_[i + 1] is clients_[i]: new clients are only appended after this pass.
+  for (std::size_t i = 0; i < clients_.size(); ++i) {
+    Client& c = clients_[i];
+    const short revents = ready > 0 ? poll_[i + 1].revents : 0;
+    if (c.pending) {
+      if ((revents & (POLLHUP | POLLERR | POLLNVAL)) != 0) {
+        c.done = true;  // gone: nobody to give the reply to
+      } else if (check_pending(c, now)) {
         ++answered;
       }
-    }
-    close_done();
-    if ((poll_[0].revents & POLLIN) != 0) {
-      accept_clients(now);
+    } else if (revents == 0) {
+      continue;
+    } else if (c.replying) {
+      write_reply(c);
+    } else if (read_request(c, handle, now)) {
+      ++answered;
     }
   }
+  close_done();
+  if (ready > 0 && (poll_[0].revents & POLLIN) != 0) {
+    accept_clients(now);
+  }
   for (Client& c : clients_) {
-    if (now >= c.deadline_ms) {
+    if (!c.pending && now >= c.deadline_ms) {
       c.done = true;
       ++stats_.timed_out;
     }
@@ -221,7 +217,18 @@ std::size_t ControlSocket::serve(int timeout_ms, const Handler& handle) {
   return answered;
 }
 
-void ControlSocket::accept_clients(std::int64_t now_ms) {
+void ControlServer::finish_pending(const std::string& text) {
+  const std::int64_t now = steady_ms();
+  for (Client& c : clients_) {
+    if (c.pending) {
+      c.pending = nullptr;
+      reply(c, text, now);
+    }
+  }
+  close_done();
+}
+
+void ControlServer::accept_clients(std::int64_t now_ms) {
   // A bounded number per call, so a flood of connections cannot keep the caller here.
   for (std::size_t k = 0; k < 4 * limits_.max_clients; ++k) {
     const int client = ::accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
@@ -232,8 +239,8 @@ void ControlSocket::accept_clients(std::int64_t now_ms) {
       return;  // EAGAIN: nobody else waiting (or out of descriptors: try again next time)
     }
     if (clients_.size() >= limits_.max_clients) {
-      static constexpr char kBusy[] = "error: mposd is busy with other clients, try again\n";
-      (void)::send(client, kBusy, sizeof kBusy - 1, MSG_DONTWAIT | MSG_NOSIGNAL);
+      const std::string busy = "error: " + owner_ + " is busy with other clients, try again\n";
+      (void)::send(client, busy.data(), busy.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
       ::close(client);
       ++stats_.refused;
       continue;
@@ -245,7 +252,7 @@ void ControlSocket::accept_clients(std::int64_t now_ms) {
   }
 }
 
-bool ControlSocket::read_request(Client& c, const Handler& handle, std::int64_t now_ms) {
+bool ControlServer::read_request(Client& c, const Handler& handle, std::int64_t now_ms) {
   char buf[4096];
   while (true) {
     const ssize_t n = ::recv(c.fd, buf, sizeof buf, MSG_DONTWAIT);
@@ -262,8 +269,7 @@ bool ControlSocket::read_request(Client& c, const Handler& handle, std::int64_t 
         c.done = true;
         return false;
       }
-      answer(c, c.in, handle, now_ms);
-      return true;
+      return handle_line(c, c.in, handle, now_ms);
     }
     const std::size_t before = c.in.size();
     c.in.append(buf, static_cast<std::size_t>(n));
@@ -273,8 +279,7 @@ bool ControlSocket::read_request(Client& c, const Handler& handle, std::int64_t 
       if (!line.empty() && line.back() == '\r') {
         line.pop_back();
       }
-      answer(c, line, handle, now_ms);
-      return true;
+      return handle_line(c, line, handle, now_ms);
     }
     if (c.in.size() > limits_.max_request_bytes) {
       // Told why, as far as it takes it without waiting, and dropped.
@@ -288,27 +293,50 @@ bool ControlSocket::read_request(Client& c, const Handler& handle, std::int64_t 
   }
 }
 
-void ControlSocket::answer(Client& c, const std::string& line, const Handler& handle,
-                           std::int64_t now_ms) {
-  std::string reply;
+bool ControlServer::handle_line(Client& c, const std::string& line, const Handler& handle,
+                                std::int64_t now_ms) {
+  c.in.clear();
   try {
-    reply = handle(line);
+    ControlReply r = handle(line);
+    if (r.pending) {
+      c.pending = std::move(r.pending);
+      return check_pending(c, now_ms);  // it may be ready at once
+    }
+    reply(c, std::move(r.text), now_ms);
   } catch (const std::exception& e) {
-    reply = std::string("error: ") + e.what();
+    reply(c, std::string("error: ") + e.what(), now_ms);
   }
-  if (reply.empty() || reply.back() != '\n') {
-    reply += '\n';
+  return true;
+}
+
+bool ControlServer::check_pending(Client& c, std::int64_t now_ms) {
+  std::optional<std::string> text;
+  try {
+    text = c.pending();
+  } catch (const std::exception& e) {
+    text = std::string("error: ") + e.what();
+  }
+  if (!text) {
+    return false;
+  }
+  c.pending = nullptr;
+  reply(c, std::move(*text), now_ms);
+  return true;
+}
+
+void ControlServer::reply(Client& c, std::string text, std::int64_t now_ms) {
+  if (text.empty() || text.back() != '\n') {
+    text += '\n';
   }
   ++stats_.answered;
-  c.in.clear();
-  c.out = std::move(reply);
+  c.out = std::move(text);
   c.sent = 0;
   c.replying = true;
   c.deadline_ms = now_ms + limits_.deadline_ms;
   write_reply(c);
 }
 
-void ControlSocket::write_reply(Client& c) {
+void ControlServer::write_reply(Client& c) {
   while (c.sent < c.out.size()) {
     const ssize_t n =
         ::send(c.fd, c.out.data() + c.sent, c.out.size() - c.sent, MSG_DONTWAIT | MSG_NOSIGNAL);
@@ -324,7 +352,7 @@ void ControlSocket::write_reply(Client& c) {
   c.done = true;  // all sent: closing ends the reply
 }
 
-void ControlSocket::close_done() {
+void ControlServer::close_done() {
   std::erase_if(clients_, [](const Client& c) {
     if (c.done) {
       ::close(c.fd);
@@ -333,7 +361,8 @@ void ControlSocket::close_done() {
   });
 }
 
-std::string control_request(const std::string& path, const std::string& request, int timeout_ms) {
+std::string control_request(const std::string& path, const std::string& request, int timeout_ms,
+                            const std::string& owner) {
   const sockaddr_un addr = address_of(path);
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd < 0) {
@@ -343,16 +372,40 @@ std::string control_request(const std::string& path, const std::string& request,
     const int err = errno;
     ::close(fd);
     errno = err;
-    fail("cannot reach mposd at", path);
+    fail("cannot reach " + owner + " at", path);
   }
+  // A failed write is not the end: a busy server has already said so and closed.
   write_all(fd, request + "\n");
   ::shutdown(fd, SHUT_WR);
-  std::string reply = read_text(fd, timeout_ms, false);
+  const std::int64_t deadline = steady_ms() + timeout_ms;
+  std::string reply;
+  char buf[4096];
+  while (true) {
+    const std::int64_t left = deadline - steady_ms();
+    pollfd p{fd, POLLIN, 0};
+    const int r = left > 0 ? ::poll(&p, 1, static_cast<int>(left)) : 0;
+    if (r < 0 && errno == EINTR) {
+      continue;
+    }
+    if (r <= 0) {
+      ::close(fd);
+      throw std::runtime_error(owner + " at " + path + " did not answer within " +
+                               std::to_string(timeout_ms) + " ms");
+    }
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) {
+      continue;
+    }
+    if (n <= 0) {
+      break;  // the end of the reply (or a reset)
+    }
+    reply.append(buf, static_cast<std::size_t>(n));
+  }
   ::close(fd);
   if (reply.empty()) {
-    throw std::runtime_error("mposd at " + path + " did not answer");
+    throw std::runtime_error(owner + " at " + path + " did not answer");
   }
   return reply;
 }
 
-}  // namespace mpos::daemon
+}  // namespace mpos::net
