@@ -5,7 +5,6 @@ add_library(mpos_cellsim_core STATIC
   cell_network.cpp
   cellsim_types.cpp
   commands.cpp
-  control_server.cpp
   csv_log.cpp
   net_faults.cpp
   rob_packet.cpp

@@ -15,12 +15,14 @@
 #include <ctime>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "cell_loop.hpp"
 #include "commands.hpp"
-#include "control_server.hpp"
 #include "csv_log.hpp"
+#include "mpos/net/control_server.hpp"
 #include "status_json.hpp"
 
 namespace {
@@ -108,12 +110,17 @@ mpos::net::Endpoint parse_host_port(const std::string& text, const char* what) {
   }
 }
 
-// The request handler of the control socket (runs on the control threads).
-std::string handle(CellLoop& loop, const CellSimConfig& cfg, std::atomic<bool>& quit,
-                   const std::string& request, const std::atomic<bool>& stopping) {
+// What the control socket calls it in its messages.
+constexpr const char* kName = "mpos-cellsim";
+
+// The request handler of the control socket (runs on the main thread). Requests the cycle thread
+// must take, and `wait`, are answered later: the server checks them between its other clients.
+mpos::net::ControlReply handle(CellLoop& loop, const CellSimConfig& cfg, std::atomic<bool>& quit,
+                               const std::string& request) {
+  using Pending = std::optional<std::string>;
   const Command c = mpos::cellsim::parse_command(request, loop.sensor_names());
   const auto now = [] { return std::chrono::steady_clock::now(); };
-  const auto status = [&] {
+  const auto status = [&loop, &cfg] {
     return mpos::cellsim::status_json(loop.snapshot(), loop.sensor_names(), cfg).dump(2);
   };
   switch (c.kind) {
@@ -125,35 +132,35 @@ std::string handle(CellLoop& loop, const CellSimConfig& cfg, std::atomic<bool>& 
     case CommandKind::kWait: {
       const std::uint64_t seq = loop.last_submitted();
       const auto deadline = now() + std::chrono::duration<double>(c.timeout_s);
-      while (true) {
-        const mpos::cellsim::Snapshot s = loop.snapshot();
-        const ProgramState st = s.program_info.state;
-        if (s.applied_seq >= seq && st != ProgramState::kHoming &&
-            st != ProgramState::kPositioning) {
-          return status();
-        }
-        if (stopping.load()) {
-          return "error: the cell simulator is shutting down";
-        }
-        if (now() > deadline) {
-          std::array<char, 64> t{};
-          std::snprintf(t.data(), t.size(), "%g", c.timeout_s);
-          return "error: the program is still " + std::string(mpos::cellsim::to_string(st)) +
-                 " after " + t.data() + " s";
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      }
+      return mpos::net::ControlReply::later(
+          [&loop, status, now, seq, deadline, timeout_s = c.timeout_s]() -> Pending {
+            const mpos::cellsim::Snapshot s = loop.snapshot();
+            const ProgramState st = s.program_info.state;
+            if (s.applied_seq >= seq && st != ProgramState::kHoming &&
+                st != ProgramState::kPositioning) {
+              return status();
+            }
+            if (now() > deadline) {
+              std::array<char, 64> t{};
+              std::snprintf(t.data(), t.size(), "%g", timeout_s);
+              return "error: the program is still " + std::string(mpos::cellsim::to_string(st)) +
+                     " after " + t.data() + " s";
+            }
+            return std::nullopt;
+          });
     }
     default: {
       const std::uint64_t seq = loop.submit(c);
       const auto deadline = now() + std::chrono::seconds(2);
-      while (loop.snapshot().applied_seq < seq) {
-        if (stopping.load() || now() > deadline) {
+      return mpos::net::ControlReply::later([&loop, now, seq, deadline]() -> Pending {
+        if (loop.snapshot().applied_seq >= seq) {
+          return "ok";
+        }
+        if (now() > deadline) {
           return "error: the cycle thread did not take the request within 2 s";
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      }
-      return "ok";
+        return std::nullopt;
+      });
     }
   }
 }
@@ -173,7 +180,7 @@ int run_ctl(const std::string& path, const std::vector<std::string>& words) {
   } catch (const std::invalid_argument&) {
     // Sensor names are the simulator's to check; let it answer.
   }
-  const std::string reply = mpos::cellsim::control_request(path, request, timeout_ms);
+  const std::string reply = mpos::net::control_request(path, request, timeout_ms, kName);
   if (reply.rfind("error: ", 0) == 0) {
     std::cerr << "mpos-cellsim ctl: " << reply.substr(7);
     return 1;
@@ -198,13 +205,13 @@ int run_cell(const CellSimConfig& cfg, const std::string& control_path,
     csv = std::make_unique<mpos::cellsim::CsvLog>(csv_path, loop.sensor_names());
   }
   std::atomic<bool> quit{false};
-  std::unique_ptr<mpos::cellsim::ControlServer> server;
+  std::unique_ptr<mpos::net::ControlServer> server;
   if (!control_path.empty()) {
-    server = std::make_unique<mpos::cellsim::ControlServer>(
-        control_path, [&](const std::string& request, const std::atomic<bool>& stopping) {
-          return handle(loop, cfg, quit, request, stopping);
-        });
+    server = std::make_unique<mpos::net::ControlServer>(control_path, kName);
   }
+  const mpos::net::ControlServer::Handler handler = [&](const std::string& request) {
+    return handle(loop, cfg, quit, request);
+  };
 
   // Housekeeping: the cycle thread's log lines to stderr, its CSV rows to the file.
   std::atomic<bool> housekeeping_done{false};
@@ -229,18 +236,25 @@ int run_cell(const CellSimConfig& cfg, const std::string& control_path,
 
   loop.start();
   if (server) {
-    server->start();
     std::cerr << "mpos-cellsim: control socket " << control_path << "\n";
   }
-  const timespec tick{0, 100'000'000};
+  // The main thread serves the control socket and takes the signals: with a socket it looks
+  // for a signal after each serve() (which waits up to 50 ms), without one it waits for them.
+  const timespec tick = server ? timespec{0, 0} : timespec{0, 100'000'000};
   while (!quit.load() && !loop.failed()) {
+    if (server) {
+      server->serve(50, handler);
+    }
     const int sig = sigtimedwait(&signals, nullptr, &tick);
     if (sig == SIGINT || sig == SIGTERM) {
       std::cerr << "mpos-cellsim: " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ", exiting\n";
       break;
     }
   }
-  server.reset();
+  if (server) {
+    server->finish_pending("error: the cell simulator is shutting down");
+    server.reset();
+  }
   loop.stop();
   housekeeping_done.store(true);
   housekeeping.join();
