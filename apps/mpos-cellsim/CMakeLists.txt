@@ -2,12 +2,16 @@
 # and the paper's Fig. 4 sensors (drivers/sim) — controlled through a Unix socket.
 add_library(mpos_cellsim_core STATIC
   cell_loop.cpp
+  cell_network.cpp
+  cellsim_types.cpp
   commands.cpp
-  control_server.cpp
   csv_log.cpp
   net_faults.cpp
   rob_packet.cpp
   robot_monitor.cpp
+  robot_program.cpp
+  rsi_judge.cpp
+  sensor_sender.cpp
   stamped_receive.cpp
   status_json.cpp)
 target_include_directories(mpos_cellsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -27,6 +31,7 @@ if(MPOS_BUILD_TESTS)
     tests/test_commands.cpp
     tests/test_net_faults.cpp
     tests/test_robot_monitor.cpp
+    tests/test_rsi_judge.cpp
     tests/test_cellsim_process.cpp
     LIBS mpos_cellsim_core)
   target_compile_definitions(cellsim_tests PRIVATE
