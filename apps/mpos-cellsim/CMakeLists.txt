@@ -24,17 +24,20 @@ add_executable(mpos-cellsim main.cpp)
 target_link_libraries(mpos-cellsim PRIVATE mpos_cellsim_core CLI11::CLI11 mpos_warnings)
 
 if(MPOS_BUILD_TESTS)
-  # The pieces on their own, and the built binary against a fake mposd over loopback
-  # (UDP ports 49400-49409; 49400-49419 are reserved for it).
+  # The pieces on their own.
   mpos_add_gtest(cellsim_tests
     tests/test_rob_packet.cpp
     tests/test_commands.cpp
     tests/test_net_faults.cpp
     tests/test_robot_monitor.cpp
     tests/test_rsi_judge.cpp
-    tests/test_cellsim_process.cpp
     LIBS mpos_cellsim_core)
-  target_compile_definitions(cellsim_tests PRIVATE
-    MPOS_CELLSIM_BIN="$<TARGET_FILE:mpos-cellsim>")
-  add_dependencies(cellsim_tests mpos-cellsim)
+  # The built binary against a fake mposd over loopback.
+  mpos_add_gtest(cellsim_process_tests tests/test_cellsim_process.cpp LIBS mpos_cellsim_core
+                 PROCESS)
+  if(TARGET cellsim_process_tests)
+    target_compile_definitions(cellsim_process_tests PRIVATE
+      MPOS_CELLSIM_BIN="$<TARGET_FILE:mpos-cellsim>")
+    add_dependencies(cellsim_process_tests mpos-cellsim)
+  endif()
 endif()

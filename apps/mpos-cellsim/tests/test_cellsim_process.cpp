@@ -1,8 +1,10 @@
 // The built mpos-cellsim against a fake mposd over loopback: the peer answers every <Rob> with
 // <Sen Type="ImFree"> echoing the IPOC, a configurable RKorr X and the hand-over outputs
 // (DiO, Out.o1 = done, Out.o2 = fault); the checks go through `mpos-cellsim ctl`.
-// UDP ports 49400–49409; control sockets in a fresh temporary directory per case.
+// Each fake mposd binds a port the kernel picks (port 0), so runs never collide; control sockets
+// in a fresh temporary directory per case.
 
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -60,13 +62,14 @@ struct Seen {
 
 class FakeMposd {
  public:
-  explicit FakeMposd(int port)
-      : socket_(mpos::net::make_endpoint("127.0.0.1", port)),
+  FakeMposd()
+      : socket_(mpos::net::make_endpoint("127.0.0.1", 0)),
         layout_("ImFree", mpos::rsi::TagSet{"DiO", "Out.o1", "Out.o2"}),
         tags_{"AK.A1", "AK.A2", "AK.A3", "AK.A4", "In.i1"},
         thread_([this] { run(); }) {}
   FakeMposd(const FakeMposd&) = delete;
   FakeMposd& operator=(const FakeMposd&) = delete;
+  int port() const { return ntohs(socket_.local().addr.sin_port); }
   ~FakeMposd() {
     stop_.store(true);
     thread_.join();
@@ -255,9 +258,9 @@ std::uint64_t counter(const json& j, const char* name) {
 }
 
 TEST(CellSimProcess, AppliesRelativeCorrectionsAndRecordsTheLargestStep) {
-  FakeMposd peer(49400);
+  FakeMposd peer;
   peer.rkorr_x = 0.01;
-  CellSim sim(49400, {});
+  CellSim sim(peer.port(), {});
   ASSERT_TRUE(wait_until([&] { return counter(sim.status(), "answers") >= 100; }, 5000))
       << sim.log();
   const json j = sim.status();
@@ -326,9 +329,9 @@ TEST(CellSimProcess, AppliesRelativeCorrectionsAndRecordsTheLargestStep) {
 TEST(CellSimProcess, HoldonDecidesWhatALateAnswerLeaves) {
   {
     // Relative, HOLDON=1: every late packet repeats the last increment.
-    FakeMposd peer(49408);
+    FakeMposd peer;
     peer.rkorr_x = 0.01;
-    CellSim sim(49408, {"--holdon", "1", "--late-limit", "10"});
+    CellSim sim(peer.port(), {"--holdon", "1", "--late-limit", "10"});
     ASSERT_TRUE(wait_until([&] { return counter(sim.status(), "answers") >= 30; }, 5000));
     // From here on the last RKorr taken is 0.01, so each taken answer and each late packet
     // adds exactly that (a late packet before the first answer would repeat 0).
@@ -347,9 +350,9 @@ TEST(CellSimProcess, HoldonDecidesWhatALateAnswerLeaves) {
   }
   {
     // Absolute, HOLDON=0: a late packet resets the correction.
-    FakeMposd peer(49409);
+    FakeMposd peer;
     peer.rkorr_x = 0.3;
-    CellSim sim(49409, {"--mode", "absolute", "--holdon", "0", "--late-limit", "10"});
+    CellSim sim(peer.port(), {"--mode", "absolute", "--holdon", "0", "--late-limit", "10"});
     ASSERT_TRUE(wait_until([&] { return counter(sim.status(), "answers") >= 30; }, 5000));
     peer.answer = false;
     ASSERT_TRUE(wait_until([&] { return sim.status()["stopped"].get<bool>(); }, 3000));
@@ -360,9 +363,9 @@ TEST(CellSimProcess, HoldonDecidesWhatALateAnswerLeaves) {
 }
 
 TEST(CellSimProcess, AbsoluteModeTakesRkorrAsTheCorrection) {
-  FakeMposd peer(49401);
+  FakeMposd peer;
   peer.rkorr_x = 0.25;
-  CellSim sim(49401, {"--mode", "absolute"});
+  CellSim sim(peer.port(), {"--mode", "absolute"});
   ASSERT_TRUE(wait_until([&] { return counter(sim.status(), "answers") >= 50; }, 5000));
   const json j = sim.status();
   EXPECT_DOUBLE_EQ(j["correction"]["X"].get<double>(), 0.25);
@@ -371,8 +374,8 @@ TEST(CellSimProcess, AbsoluteModeTakesRkorrAsTheCorrection) {
 }
 
 TEST(CellSimProcess, SensorFaultsChangeTheTagsFromTheirIpoc) {
-  FakeMposd peer(49402);
-  CellSim sim(49402, {});
+  FakeMposd peer;
+  CellSim sim(peer.port(), {});
   ASSERT_TRUE(wait_until([&] { return peer.count() >= 20; }, 5000));
   const auto fault = [&](const std::string& words, std::size_t sensor) {
     const Shell r = sim.ctl("fault " + words);
@@ -423,8 +426,8 @@ TEST(CellSimProcess, SensorFaultsChangeTheTagsFromTheirIpoc) {
 }
 
 TEST(CellSimProcess, LostPacketsLeaveAnIpocGapAndDelayedOnesArriveLate) {
-  FakeMposd peer(49403);
-  CellSim sim(49403, {});
+  FakeMposd peer;
+  CellSim sim(peer.port(), {});
   ASSERT_TRUE(wait_until([&] { return peer.count() >= 50; }, 5000));
   ASSERT_EQ(sim.ctl("net lose 3").code, 0);
   const std::size_t after_lose = peer.count();
@@ -465,8 +468,8 @@ TEST(CellSimProcess, LostPacketsLeaveAnIpocGapAndDelayedOnesArriveLate) {
 }
 
 TEST(CellSimProcess, UnansweredPacketsCountLateAndStopRsiAtTheLimit) {
-  FakeMposd peer(49404);
-  CellSim sim(49404, {"--late-limit", "25"});
+  FakeMposd peer;
+  CellSim sim(peer.port(), {"--late-limit", "25"});
   ASSERT_TRUE(wait_until([&] { return counter(sim.status(), "answers") >= 20; }, 5000));
   peer.answer = false;
   ASSERT_TRUE(wait_until([&] { return sim.status()["stopped"].get<bool>(); }, 3000)) << sim.log();
@@ -494,9 +497,9 @@ TEST(CellSimProcess, UnansweredPacketsCountLateAndStopRsiAtTheLimit) {
 }
 
 TEST(CellSimProcess, ProgramPositionFinishesWhenMposdSetsDone) {
-  FakeMposd peer(49405);
+  FakeMposd peer;
   peer.done_after = 50;
-  CellSim sim(49405, {"--part", "0.5,-0.3,0.2,0,0,0"});
+  CellSim sim(peer.port(), {"--part", "0.5,-0.3,0.2,0,0,0"});
   ASSERT_TRUE(wait_until([&] { return peer.count() >= 20; }, 5000));
   const Shell started = sim.ctl("program position 10");
   ASSERT_EQ(started.code, 0) << started.output;
@@ -550,9 +553,11 @@ TEST(CellSimProcess, ProgramPositionFinishesWhenMposdSetsDone) {
 }
 
 TEST(CellSimProcess, UdpSensorsStreamMpsgDatagrams) {
-  FakeMposd peer(49406);
-  mpos::net::UdpSocket sensors(mpos::net::make_endpoint("127.0.0.1", 49407));
-  CellSim sim(49406, {"--sensors", "udp", "--udp-target", "127.0.0.1:49407", "--sensor-hz", "250"});
+  FakeMposd peer;
+  mpos::net::UdpSocket sensors(mpos::net::make_endpoint("127.0.0.1", 0));
+  const std::string sensors_at =
+      "127.0.0.1:" + std::to_string(ntohs(sensors.local().addr.sin_port));
+  CellSim sim(peer.port(), {"--sensors", "udp", "--udp-target", sensors_at, "--sensor-hz", "250"});
   std::array<char, 1024> buf{};
   std::uint64_t previous = 0;
   for (int i = 0; i < 50; ++i) {
