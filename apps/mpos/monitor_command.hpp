@@ -15,7 +15,7 @@ struct MonitorArgs {
   double timeout_s = 5.0;  // --once: how long to wait for the first Status
   double tolerance_mm = 0.01;
   double tolerance_deg = 0.001;
-  int width = 0;  // 0: the terminal's width (80 when stdout is not a terminal)
+  int width = 0;  // 0: the terminal's width (else $COLUMNS, else 80)
 };
 
 // Registers the subcommand; `run_monitor` is what it runs.

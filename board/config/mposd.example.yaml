@@ -57,7 +57,7 @@ udp_stream:                 # network sensors (drivers/udp/include/mpos/udp/sign
   port: 49200               # (default 49200)
   senders: [127.0.0.1]      # who may send: IPv4 addresses, "a.b.c.d:port" for one source port only;
                             # at most 16. Datagrams from anyone else are dropped and counted (foreign,
-                            # in `mpos status` counters.udp_stream). Required when listen_address is
+                            # in `mpos status` sources, kind udp). Required when listen_address is
                             # not a loopback address (default [127.0.0.1]: local senders only)
 
 # replay:                   # signals with source: replay read this trace (mpos-trace v1)

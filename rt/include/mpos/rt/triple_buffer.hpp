@@ -13,12 +13,13 @@
 //
 // Why not a seqlock: a seqlock reader copies the value and retries if the writer was active
 // meanwhile, so under a writer that publishes often the RT reader may retry without bound (and it
-// copies 4 KB every cycle). Here the reader never retries and, when nothing new arrived, copies
-// nothing: latest() returns a reference into its own buffer. The price is 3 copies of T in memory.
+// copies the whole value every cycle: about 200 KB for the model). Here the reader never retries
+// and, when nothing new arrived, copies nothing: latest() returns a reference into its own
+// buffer. The price is 3 copies of T in memory.
 //
 // T need not be trivially copyable (see fixed_size_value.hpp): the buffers are never read and
-// written at the same time, so any copy that does not allocate is safe; the 4 KB model with its
-// Eigen matrices qualifies.
+// written at the same time, so any copy that does not allocate is safe; the model (about 200 KB)
+// with its Eigen matrices qualifies.
 //
 // The writer's intermediate values are not all seen: if it publishes twice between two reads,
 // the reader gets only the second; version() tells it which one it holds.

@@ -21,7 +21,7 @@
 namespace mpos::telemetry {
 
 // `latency` may be null (none received yet); `recent` is oldest first and may be empty.
-// `width` below 40 is taken as 40.
+// `width` below 50 is taken as 50.
 std::string render_monitor(const StatusRecord& status, const LatencyRecord* latency,
                            const std::vector<CycleRecord>& recent, double tolerance_mm,
                            double tolerance_deg, int width);

@@ -47,7 +47,7 @@ struct RobotLinkState {
 // fault_detail of kSignalInvalid when the whole frame is stale rather than one signal invalid.
 inline constexpr std::uint8_t kStaleFrameDetail = 255;
 
-// Members are grouped by purpose, not packed: one instance, and 52 bytes of padding in a 40 KB
+// Members are grouped by purpose, not packed: one instance, and 52 bytes of padding in a 110 KB
 // object do not matter.
 class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
  public:

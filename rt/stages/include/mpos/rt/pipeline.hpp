@@ -1,11 +1,12 @@
 #pragma once
-// The RT side assembled: three pinned threads joined by SPSC rings.
+// The RT side assembled: three threads joined by SPSC rings and triple buffers (each thread is
+// pinned to a CPU only when its RtThreadSettings name one).
 //
-//   acquisition (periodic) ── newest SignalFrame ─▶ compute (periodic, cycle) ── command ring ──▶
+//   acquisition (periodic) ── newest SignalFrame ─▶ compute (on each packet)  ── command ring ──▶
 //   RSI
 //        ▲                                            ▲      ▲                                  │
 //        └──── RobotInput ring (RSI tags) ─────────────┼──────┼──── RobotSample ring ───────────┘
-//                                                      │      └── model slot (triple buffer)
+//                                                      │      └── model (triple buffer)
 //                                              request ring         ◀── non-RT side
 //
 // The RSI thread is clocked by the robot: it waits on the link and answers every packet at once
