@@ -7,7 +7,7 @@
 namespace mpos::cli {
 
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;     // an output could not be written, or an internal error
+inline constexpr int kExitFailure = 1;     // the command did not do what it was asked (see below)
 inline constexpr int kExitBadInput = 2;    // a malformed file, an unknown name, a bad option
 inline constexpr int kExitNoSolution = 3;  // the data gives no usable solution
 
@@ -18,9 +18,12 @@ struct ExitCode {
 // Every code above, as --help lists them.
 inline constexpr std::array<ExitCode, 4> kExitCodes{{
     {kExitOk, "success"},
-    {kExitFailure, "an output could not be written, or an internal error"},
+    {kExitFailure,
+     "the command failed: an output could not be written, mposd could not be reached or refused,\n"
+     "     DDS could not start, no status came, a training or positioning ended in a fault or\n"
+     "     timed out, or an internal error"},
     {kExitBadInput, "a malformed file, an unknown name, a bad option"},
-    {kExitNoSolution, "the data gives no usable solution"},
+    {kExitNoSolution, "the data gives no usable solution (solve, train)"},
 }};
 
 // The footer of `mpos --help`.

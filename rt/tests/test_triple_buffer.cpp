@@ -20,7 +20,8 @@ constexpr std::uint64_t kPublications = 20'000;
 constexpr std::uint64_t kPublications = 200'000;
 #endif
 
-// Model-sized (4 KB): a torn read would show fields from two publications.
+// 4 KB of fields, far more than one cache line: a torn read would show fields from two
+// publications.
 struct Model {
   std::array<std::uint64_t, 512> fields;
 };
