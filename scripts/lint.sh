@@ -10,7 +10,7 @@ mapfile -t sources < <(git ls-files --cached --others --exclude-standard -- '*.c
 echo "lint: clang-format on ${#sources[@]} files"
 clang-format --dry-run --Werror "${sources[@]}"
 
-mapfile -t units < <(printf '%s\n' "${sources[@]}" | grep -E '^(hal|rt|drivers|training|telemetry|apps)/' |
+mapfile -t units < <(printf '%s\n' "${sources[@]}" | grep -E '^(hal|text|rt|drivers|training|telemetry|apps)/' |
   grep -v '/tests/' | grep '\.cpp$')
 echo "lint: clang-tidy on ${#units[@]} translation units"
 run-clang-tidy -quiet -p "$build" -j "$(nproc)" "${units[@]/#/$PWD/}" >"$build/clang-tidy.log" 2>&1 || {

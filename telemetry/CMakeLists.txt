@@ -26,7 +26,10 @@ add_library(mpos_telemetry
   src/record_csv.cpp
   src/monitor_view.cpp)
 target_include_directories(mpos_telemetry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mpos_telemetry PUBLIC mpos_hal PRIVATE mpos_telemetry_idl mpos_warnings)
+# mpos_training for the CSV writer the record files share with traces (training/csv.hpp);
+# training does not depend on telemetry.
+target_link_libraries(mpos_telemetry PUBLIC mpos_hal
+                      PRIVATE mpos_training mpos_telemetry_idl mpos_warnings)
 
 if(MPOS_BUILD_TESTS)
   # The subscriber the cross-process tests start (posix_spawn) in a process of its own.
@@ -44,7 +47,7 @@ if(MPOS_BUILD_TESTS)
     tests/test_startup_errors.cpp
     tests/test_record_csv.cpp
     tests/test_monitor_view.cpp
-    LIBS mpos_telemetry CycloneDDS::ddsc GTest::gmock)
+    LIBS mpos_telemetry mpos_training CycloneDDS::ddsc GTest::gmock)
   # The tests also look inside: the internal headers and the generated DDS types.
   target_include_directories(telemetry_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests
                              ${CMAKE_CURRENT_SOURCE_DIR}/src)

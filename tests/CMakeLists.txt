@@ -4,6 +4,10 @@ mpos_add_gtest(example_trace_tests test_example_traces.cpp LIBS mpos_training)
 add_test(NAME cli_solve
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_solve_cli.sh
           $<TARGET_FILE:mpos> ${PROJECT_SOURCE_DIR})
+# The README's numpy.genfromtxt line, run as written on the shipped traces (Debian's python3 with
+# python3-numpy: MPOS_PYTHON3, the interpreter `mpos plot` uses).
+add_test(NAME readme_numpy_recipe
+  COMMAND ${MPOS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_readme_numpy.py ${PROJECT_SOURCE_DIR})
 add_test(NAME example_traces_are_reproducible
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_examples_reproducible.sh
           $<TARGET_FILE:mpos-tracegen> ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,9 @@
-# Non-RT training: trace files, the solver and its quality figures, model files, reports.
+# Non-RT training: trace files, the solver and its quality figures, model files, reports; and
+# the file pieces every non-RT writer shares: the atomic file write (atomic_file.hpp), the CSV
+# reader and writer (csv.hpp), numbers as std::string (number_text.hpp, over mpos_text).
 add_library(mpos_training
   src/atomic_file.cpp
+  src/csv.cpp
   src/file_error.cpp
   src/model_file.cpp
   src/number_text.cpp
@@ -15,12 +18,13 @@ add_library(mpos_training
   src/training_profile.cpp)
 target_include_directories(mpos_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mpos_training
-  PUBLIC mpos_hal Eigen3::Eigen
+  PUBLIC mpos_hal mpos_text Eigen3::Eigen
   PRIVATE mpos_warnings nlohmann_json::nlohmann_json)
 
 if(MPOS_BUILD_TESTS)
   mpos_add_gtest(training_tests
     tests/test_atomic_file.cpp
+    tests/test_csv.cpp
     tests/test_trace_file.cpp
     tests/test_solver.cpp
     tests/test_model_file.cpp

@@ -15,6 +15,8 @@ target_link_libraries(mpos_cellsim_core
   PUBLIC mpos_sim mpos_rsi mpos_net mpos_udp mpos_hal mpos_rt nlohmann_json::nlohmann_json
          Threads::Threads
   PRIVATE mpos_warnings)
+# The packets' numbers (mpos_text's formatter), the CSV log's writer and atomic file (training/).
+target_link_libraries(mpos_cellsim_core PUBLIC mpos_text mpos_training)
 
 add_executable(mpos-cellsim main.cpp)
 target_link_libraries(mpos-cellsim PRIVATE mpos_cellsim_core CLI11::CLI11 mpos_warnings)

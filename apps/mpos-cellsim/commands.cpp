@@ -1,8 +1,10 @@
 #include "commands.hpp"
 
-#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
+
+#include "mpos/text/number_text.hpp"
 
 namespace mpos::cellsim {
 
@@ -10,28 +12,22 @@ namespace {
 
 [[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
 
+// mpos's one number parser (mpos/text/number_text.hpp): the whole word, an optional '+'.
 double number(const std::string& word, const char* what) {
   double v = 0.0;
-  const char* first = word.data();
-  const char* last = word.data() + word.size();
-  if (first != last && *first == '+') {
-    ++first;
-  }
-  const auto r = std::from_chars(first, last, v);
-  if (r.ec != std::errc{} || r.ptr != last || !std::isfinite(v)) {
+  if (text::parse_real(word, v) != text::NumberStatus::ok || !std::isfinite(v)) {
     fail(std::string(what) + ": '" + word + "' is not a number");
   }
   return v;
 }
 
 int count(const std::string& word, const char* what, int lo, int hi) {
-  int v = 0;
-  const auto r = std::from_chars(word.data(), word.data() + word.size(), v);
-  if (r.ec != std::errc{} || r.ptr != word.data() + word.size() || v < lo || v > hi) {
+  std::int64_t v = 0;
+  if (text::parse_integer(word, v) != text::NumberStatus::ok || v < lo || v > hi) {
     fail(std::string(what) + ": '" + word + "' is not a whole number in " + std::to_string(lo) +
          ".." + std::to_string(hi));
   }
-  return v;
+  return static_cast<int>(v);
 }
 
 double timeout(const std::vector<std::string>& w, std::size_t at, double fallback,

@@ -1,85 +1,79 @@
 #include "csv_log.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <stdexcept>
+#include <ostream>
 
 namespace mpos::cellsim {
 
 namespace {
 
-void pose_header(std::ofstream& out, const char* prefix) {
+void pose_header(csv::Row& row, const char* prefix) {
   for (const std::string_view d : kDofNames) {
-    out << ',' << prefix << d;
+    row.field(std::string(prefix) + std::string(d));
   }
 }
 
-void value(std::ofstream& out, double v) {
-  out << ',';
+// A value; NaN and infinities as an empty cell.
+void value(csv::Row& row, double v) {
   if (std::isfinite(v)) {
-    out << v;
+    row.number(v);
+  } else {
+    row.empty();
   }
 }
 
-void pose(std::ofstream& out, const PoseVector& p) {
+void pose(csv::Row& row, const PoseVector& p) {
   for (Eigen::Index d = 0; d < 6; ++d) {
-    value(out, p[d]);
+    value(row, p[d]);
   }
 }
 
 }  // namespace
 
-CsvLog::CsvLog(std::string path, const std::vector<std::string>& sensor_names)
-    : path_(std::move(path)), tmp_(path_ + ".tmp"), sensors_(sensor_names.size()) {
-  out_.open(tmp_, std::ios::out | std::ios::trunc);
-  if (!out_) {
-    throw std::runtime_error("cannot write " + tmp_);
+CsvLog::CsvLog(const std::string& path, const std::vector<std::string>& sensor_names)
+    : file_(path), sensors_(sensor_names.size()) {
+  for (const char* name : {"ipoc", "t", "session", "sent"}) {
+    row_.field(name);
   }
-  out_.precision(10);
-  out_ << "ipoc,t,session,sent";
-  pose_header(out_, "rist_");
-  pose_header(out_, "tool_");
-  pose_header(out_, "err_");
+  pose_header(row_, "rist_");
+  pose_header(row_, "tool_");
+  pose_header(row_, "err_");
   for (const std::string& name : sensor_names) {
-    out_ << ',' << name;
+    row_.field(name);
   }
-  pose_header(out_, "corr_");
-  out_ << ",latency_us,late,request,status,done,fault\n";
+  pose_header(row_, "corr_");
+  for (const char* name : {"latency_us", "late", "request", "status", "done", "fault"}) {
+    row_.field(name);
+  }
+  file_.stream() << row_.str() << '\n';
 }
 
 void CsvLog::write(const std::vector<CsvRow>& rows) {
+  std::ostream& out = file_.stream();
   for (const CsvRow& r : rows) {
-    out_ << r.ipoc << ',' << r.t << ',' << r.session << ',' << (r.sent ? 1 : 0);
-    pose(out_, r.reported);
-    pose(out_, r.tool);
-    pose(out_, r.true_error);
+    row_.clear();
+    row_.number(r.ipoc).number(r.t).number(r.session).number(r.sent);
+    pose(row_, r.reported);
+    pose(row_, r.tool);
+    pose(row_, r.true_error);
     for (std::size_t i = 0; i < sensors_; ++i) {
-      value(out_, r.sensors[i]);
+      value(row_, r.sensors[i]);
     }
-    pose(out_, r.correction);
-    out_ << ',' << (r.latency_ns < 0 ? -1.0 : static_cast<double>(r.latency_ns) / 1000.0) << ','
-         << (r.late ? 1 : 0) << ',' << r.request;
+    pose(row_, r.correction);
+    row_.number(r.latency_ns < 0 ? -1.0 : static_cast<double>(r.latency_ns) / 1000.0)
+        .number(r.late)
+        .number(r.request);
     if (r.flags.received) {
-      value(out_, r.flags.status);
-      value(out_, r.flags.done);
-      value(out_, r.flags.fault);
+      value(row_, r.flags.status);
+      value(row_, r.flags.done);
+      value(row_, r.flags.fault);
     } else {
-      out_ << ",,,";
+      row_.empty().empty().empty();
     }
-    out_ << '\n';
+    out << row_.str() << '\n';
   }
 }
 
-void CsvLog::finish() {
-  out_.flush();
-  const bool ok = static_cast<bool>(out_);
-  out_.close();
-  if (!ok) {
-    throw std::runtime_error("cannot write " + tmp_);
-  }
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    throw std::runtime_error("cannot rename " + tmp_ + " to " + path_);
-  }
-}
+void CsvLog::finish() { file_.commit(); }
 
 }  // namespace mpos::cellsim

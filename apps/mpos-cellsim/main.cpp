@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -21,6 +22,7 @@
 #include "commands.hpp"
 #include "control_server.hpp"
 #include "csv_log.hpp"
+#include "mpos/text/number_text.hpp"
 #include "status_json.hpp"
 
 namespace {
@@ -61,14 +63,8 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t n, const 
     const std::size_t comma = text.find(',', start);
     const std::string item =
         text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    std::size_t used = 0;
     double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v)) {
+    if (mpos::text::parse_real(item, v) != mpos::text::NumberStatus::ok || !std::isfinite(v)) {
       throw CLI::ValidationError(what, "'" + item + "' is not a number");
     }
     out.push_back(v);
@@ -88,21 +84,15 @@ mpos::net::Endpoint parse_host_port(const std::string& text, const char* what) {
   if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) {
     throw CLI::ValidationError(what, "'" + text + "' is not ADDRESS:PORT (e.g. 127.0.0.1:49200)");
   }
-  int port = 0;
-  try {
-    std::size_t used = 0;
-    port = std::stoi(text.substr(colon + 1), &used);
-    if (used != text.size() - colon - 1) {
-      port = -1;
-    }
-  } catch (const std::exception&) {
+  std::int64_t port = 0;
+  if (mpos::text::parse_integer(text.substr(colon + 1), port) != mpos::text::NumberStatus::ok) {
     port = -1;
   }
   if (port < 1 || port > 65535) {
     throw CLI::ValidationError(what, "'" + text + "' has no port in 1..65535");
   }
   try {
-    return mpos::net::make_endpoint(text.substr(0, colon), port);
+    return mpos::net::make_endpoint(text.substr(0, colon), static_cast<int>(port));
   } catch (const std::invalid_argument& e) {
     throw CLI::ValidationError(what, e.what());
   }
@@ -350,7 +340,8 @@ int run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   app.add_option("--part", part, "Initial part offset DX,DY,DZ,DA,DB,DC (mm, deg)");
-  app.add_option("--csv", csv_path, "Write one row per cycle (FILE.tmp, renamed at exit)");
+  app.add_option("--csv", csv_path,
+                 "Write one row per cycle (to a temporary file, renamed at exit)");
   app.add_option("--delay-cycles", delay_cycles, "Dead time from an RKorr to it acting, cycles")
       ->capture_default_str()
       ->check(CLI::Range(0, 10000));

@@ -1,8 +1,9 @@
 #include "rob_packet.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <string_view>
+
+#include "mpos/text/buffer_writer.hpp"
 
 namespace mpos::cellsim {
 
@@ -16,71 +17,22 @@ rsi::TagSet make_tags(std::span<const std::string> sensor_tags, const std::strin
   return rsi::TagSet(std::span<const std::string>(all));
 }
 
-// Appends to a fixed buffer; once something does not fit, everything after is refused too.
-class Out {
- public:
-  Out(char* buffer, std::size_t capacity) : buf_(buffer), cap_(capacity) {}
+using text::BufferWriter;
 
-  void text(std::string_view s) noexcept {
-    if (!ok_ || cap_ - len_ < s.size()) {
-      ok_ = false;
-      return;
-    }
-    for (const char c : s) {
-      buf_[len_++] = c;
-    }
-  }
+// Poses and sensor values as the controller writes them (Precision = 4); a value that rounds to
+// zero has no sign (0.0000, not -0.0000), as a controller writes it.
+constexpr int kDecimals = 4;
 
-  void fixed4(double v) noexcept {
-    // −0.0000 would parse fine, but a controller writes 0.0000.
-    if (std::abs(v) < 0.00005) {
-      v = 0.0;
-    }
-    number([v](char* first, char* last) {
-      return std::to_chars(first, last, v, std::chars_format::fixed, 4);
-    });
-  }
-
-  void integer(std::int64_t v) noexcept {
-    number([v](char* first, char* last) { return std::to_chars(first, last, v); });
-  }
-
-  void unsigned_integer(std::uint64_t v) noexcept {
-    number([v](char* first, char* last) { return std::to_chars(first, last, v); });
-  }
-
-  std::size_t length() const noexcept { return ok_ ? len_ : 0; }
-
- private:
-  template <typename F>
-  void number(F&& write) noexcept {
-    if (!ok_) {
-      return;
-    }
-    const std::to_chars_result r = write(buf_ + len_, buf_ + cap_);
-    if (r.ec != std::errc{}) {
-      ok_ = false;
-      return;
-    }
-    len_ = static_cast<std::size_t>(r.ptr - buf_);
-  }
-
-  char* buf_;
-  std::size_t cap_;
-  std::size_t len_ = 0;
-  bool ok_ = true;
-};
-
-void pose_element(Out& out, std::string_view name, const PoseVector& p) noexcept {
+void pose_element(BufferWriter& out, std::string_view name, const PoseVector& p) noexcept {
   static constexpr std::string_view kAttr[6] = {" X=\"",   "\" Y=\"", "\" Z=\"",
                                                 "\" A=\"", "\" B=\"", "\" C=\""};
-  out.text("<");
-  out.text(name);
+  out.put("<");
+  out.put(name);
   for (Eigen::Index d = 0; d < 6; ++d) {
-    out.text(kAttr[d]);
-    out.fixed4(p[d]);
+    out.put(kAttr[d]);
+    out.put_fixed(p[d], kDecimals);
   }
-  out.text("\"/>");
+  out.put("\"/>");
 }
 
 }  // namespace
@@ -118,36 +70,36 @@ std::size_t RobPacketWriter::format(const RobValues& v, char* buffer,
     }
     return with_sensors && (v.nan_as_text || std::isfinite(v.sensors[tag]));
   };
-  const auto value = [&](Out& out, std::size_t tag) {
+  const auto value = [&](BufferWriter& out, std::size_t tag) {
     if (tag >= sensor_tags_) {
-      out.integer(v.request);
+      out.put_integer(v.request);
     } else if (std::isfinite(v.sensors[tag])) {
-      out.fixed4(v.sensors[tag]);
+      out.put_fixed(v.sensors[tag], kDecimals);
     } else {
-      out.text("nan");
+      out.put("nan");
     }
   };
 
-  Out out(buffer, capacity);
-  out.text("<Rob Type=\"KUKA\">");
+  BufferWriter out(buffer, capacity);
+  out.put("<Rob Type=\"KUKA\">");
   pose_element(out, "RIst", v.rist);
   pose_element(out, "RSol", v.rsol);
-  out.text("<Delay D=\"");
-  out.integer(v.delay);
-  out.text("\"/>");
+  out.put("<Delay D=\"");
+  out.put_integer(v.delay);
+  out.put("\"/>");
   for (const std::vector<std::size_t>& element : elements_) {
     const rsi::Tag& first = tags_[element.front()];
     if (first.is_text()) {
       if (!written(element.front())) {
         continue;
       }
-      out.text("<");
-      out.text(first.element());
-      out.text(">");
+      out.put("<");
+      out.put(first.element());
+      out.put(">");
       value(out, element.front());
-      out.text("</");
-      out.text(first.element());
-      out.text(">");
+      out.put("</");
+      out.put(first.element());
+      out.put(">");
       continue;
     }
     bool open = false;
@@ -156,24 +108,24 @@ std::size_t RobPacketWriter::format(const RobValues& v, char* buffer,
         continue;
       }
       if (!open) {
-        out.text("<");
-        out.text(first.element());
+        out.put("<");
+        out.put(first.element());
         open = true;
       }
-      out.text(" ");
-      out.text(tags_[tag].attribute());
-      out.text("=\"");
+      out.put(" ");
+      out.put(tags_[tag].attribute());
+      out.put("=\"");
       value(out, tag);
-      out.text("\"");
+      out.put("\"");
     }
     if (open) {
-      out.text("/>");
+      out.put("/>");
     }
   }
-  out.text("<IPOC>");
-  out.unsigned_integer(v.ipoc);
-  out.text("</IPOC></Rob>\n");
-  return out.length();
+  out.put("<IPOC>");
+  out.put_integer(v.ipoc);
+  out.put("</IPOC></Rob>\n");
+  return out.size();
 }
 
 }  // namespace mpos::cellsim

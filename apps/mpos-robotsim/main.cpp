@@ -5,9 +5,11 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
+#include <stdexcept>
 
+#include "mpos/training/atomic_file.hpp"
+#include "mpos/training/csv.hpp"
 #include "robot_side.hpp"
 
 namespace {
@@ -92,21 +94,30 @@ int run(int argc, char** argv) {
       static_cast<unsigned long long>(r.malformed), pct(0.50), pct(0.99),
       lat.empty() ? 0.0 : micros(lat.back()));
   if (!csv.empty()) {
-    std::ofstream out(csv);
-    out << "ipoc,latency_us,X,Y,Z,A,B,C,offset_X,offset_Y,offset_Z,offset_A,offset_B,offset_C\n";
-    out.precision(10);
-    for (const auto& rec : r.records) {
-      out << rec.ipoc << "," << (rec.latency_ns < 0 ? -1.0 : micros(rec.latency_ns));
-      for (int d = 0; d < 6; ++d) {
-        out << "," << rec.correction[d];
+    // mpos's one CSV writer and atomic file write (training/): numbers in their shortest exact
+    // form, the file complete or not there.
+    try {
+      mpos::AtomicFile file(csv);
+      mpos::csv::Row row;
+      for (const char* name : {"ipoc", "latency_us", "X", "Y", "Z", "A", "B", "C", "offset_X",
+                               "offset_Y", "offset_Z", "offset_A", "offset_B", "offset_C"}) {
+        row.field(name);
       }
-      for (int d = 0; d < 6; ++d) {
-        out << "," << rec.offset[d];
+      file.stream() << row.str() << '\n';
+      for (const auto& rec : r.records) {
+        row.clear();
+        row.number(rec.ipoc).number(rec.latency_ns < 0 ? -1.0 : micros(rec.latency_ns));
+        for (int d = 0; d < 6; ++d) {
+          row.number(rec.correction[d]);
+        }
+        for (int d = 0; d < 6; ++d) {
+          row.number(rec.offset[d]);
+        }
+        file.stream() << row.str() << '\n';
       }
-      out << "\n";
-    }
-    if (!out) {
-      std::cerr << "mpos-robotsim: cannot write " << csv << "\n";
+      file.commit();
+    } catch (const std::runtime_error& e) {
+      std::cerr << "mpos-robotsim: " << e.what() << "\n";
       return 1;
     }
   }

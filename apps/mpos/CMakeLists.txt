@@ -1,6 +1,6 @@
 # `mpos`, the command line for integrators.
 add_library(mpos_cli STATIC daemon_commands.cpp name_lists.cpp solve_command.cpp
-  telemetry_options.cpp monitor_command.cpp record_command.cpp atomic_output.cpp plot_command.cpp
+  telemetry_options.cpp monitor_command.cpp record_command.cpp plot_command.cpp
   same_file.cpp)
 target_include_directories(mpos_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mpos_cli PUBLIC mpos_training mpos_control mpos_telemetry CLI11::CLI11

@@ -6,7 +6,6 @@
 
 #include <array>
 #include <cerrno>
-#include <charconv>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -21,10 +20,8 @@
 #include <vector>
 
 #include "exit_codes.hpp"
-#include "mpos/telemetry/record_csv.hpp"
-#include "mpos/training/file_error.hpp"
-#include "mpos/training/trace.hpp"
-#include "name_lists.hpp"
+#include "mpos/training/atomic_file.hpp"
+#include "mpos/training/number_text.hpp"
 #include "same_file.hpp"
 
 extern char** environ;
@@ -48,19 +45,11 @@ constexpr std::array<unsigned char, 8> kPngSignature{0x89, 'P', 'N', 'G', '\r', 
 constexpr int kScriptBadInput = 2;
 constexpr int kScriptNoMatplotlib = 3;
 
-// A file error in the form `mpos solve` prints them.
+// An output that would replace an input, found before the script runs.
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-std::string locate(const std::string& file, std::size_t line, std::size_t column) {
-  std::string where = file + ":" + std::to_string(line);
-  if (column > 0) {
-    where += ":" + std::to_string(column);
-  }
-  return where;
-}
 
 // The script: $MPOS_PLOTS_DIR, then plots/ next to the executable, then the source tree's.
 std::optional<fs::path> find_script() {
@@ -92,150 +81,8 @@ std::string python_interpreter() {
   return MPOS_PYTHON3;
 }
 
-// One CSV line's fields (RFC 4180 quotes), each with its 1-based column.
-std::vector<std::pair<std::string, std::size_t>> split_csv(std::string_view line) {
-  std::vector<std::pair<std::string, std::size_t>> fields;
-  std::size_t i = 0;
-  for (;;) {
-    std::string field;
-    const std::size_t column = i + 1;
-    if (i < line.size() && line[i] == '"') {
-      ++i;
-      while (i < line.size()) {
-        if (line[i] == '"') {
-          if (i + 1 < line.size() && line[i + 1] == '"') {
-            field += '"';
-            i += 2;
-            continue;
-          }
-          ++i;
-          break;
-        }
-        field += line[i++];
-      }
-    }
-    while (i < line.size() && line[i] != ',') {
-      field += line[i++];
-    }
-    fields.emplace_back(std::move(field), column);
-    if (i >= line.size()) {
-      break;
-    }
-    ++i;  // the comma
-  }
-  return fields;
-}
-
-std::string strip_cr(std::string line) {
-  if (!line.empty() && line.back() == '\r') {
-    line.pop_back();
-  }
-  return line;
-}
-
-// Checks a cycles CSV of `mpos record`: the fixed columns, ds_/state_ pairs, each row's width,
-// at least one row. Throws InputError with file:line[:column].
-void check_cycles_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError(path + ": cannot open: " + std::strerror(errno));
-  }
-  std::string line;
-  if (!std::getline(in, line)) {
-    throw InputError(path + ": empty file, expected the cycles CSV header of `mpos record`");
-  }
-  const auto header = split_csv(strip_cr(line));
-  const auto fixed = split_csv(telemetry::cycle_csv_header({"x"}));
-  const std::size_t fixed_count = fixed.size() - 2;  // without ds_x, state_x
-  for (std::size_t i = 0; i < fixed_count; ++i) {
-    if (i >= header.size() || header[i].first != fixed[i].first) {
-      const std::size_t column = i < header.size() ? header[i].second : line.size() + 1;
-      throw InputError(locate(path, 1, column) + ": expected column '" + fixed[i].first +
-                       "' of a cycles CSV (mpos record), found " +
-                       (i < header.size() ? "'" + header[i].first + "'" : "the end of the line"));
-    }
-  }
-  const std::size_t signal_fields = header.size() - fixed_count;
-  const std::size_t signals = signal_fields / 2;
-  for (std::size_t i = 0; i < signal_fields; ++i) {
-    const auto& [name, column] = header[fixed_count + i];
-    const bool is_ds = i < signals;
-    const std::string want_prefix = is_ds ? "ds_" : "state_";
-    const bool matches =
-        signal_fields % 2 == 0 && name.rfind(want_prefix, 0) == 0 &&
-        (is_ds || name.substr(6) == header[fixed_count + i - signals].first.substr(3));
-    if (!matches) {
-      throw InputError(locate(path, 1, column) + ": expected " +
-                       (is_ds ? "a ds_<signal> column" : "the state_<signal> column of each ds_") +
-                       ", found '" + name + "'");
-    }
-  }
-  std::size_t line_no = 1;
-  std::size_t rows = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    line = strip_cr(std::move(line));
-    if (line.empty()) {
-      continue;
-    }
-    const std::size_t n = split_csv(line).size();
-    if (n != header.size()) {
-      throw InputError(locate(path, line_no, 0) + ": " + std::to_string(n) +
-                       " fields, the header has " + std::to_string(header.size()));
-    }
-    ++rows;
-  }
-  if (rows == 0) {
-    throw InputError(path + ": no cycles (only the header): nothing to plot");
-  }
-}
-
-void check_faults_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  if (!in || !std::getline(in, line)) {
-    throw InputError(path + ": cannot read the fault events CSV");
-  }
-  if (strip_cr(line) != telemetry::fault_csv_header()) {
-    throw InputError(locate(path, 1, 1) + ": expected the header '" +
-                     telemetry::fault_csv_header() + "' of a faults CSV (mpos record --faults)");
-  }
-}
-
-// Parses the trace and checks that the DOFs to plot move; returns what reading it warned of
-// (no end line: it may be cut). Throws FileError or InputError.
-std::vector<std::string> check_trace(const PlotArgs& args) {
-  const Trace trace = read_trace(args.input);
-  std::vector<std::size_t> dofs;
-  if (args.dof.empty()) {
-    for (std::size_t j = 0; j < trace.dofs.size(); ++j) {
-      dofs.push_back(j);
-    }
-  } else {
-    try {
-      dofs = select_dofs(trace, args.dof);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(args.input + ": --dof: " + e.what());
-    }
-  }
-  bool any_moves = false;
-  for (const std::size_t j : dofs) {
-    const auto col = trace.r.col(static_cast<Eigen::Index>(j));
-    const bool moves = trace.samples() > 1 && col.maxCoeff() > col.minCoeff();
-    if (!args.dof.empty() && !moves) {
-      throw InputError(args.input + ": DOF " + std::string(dof_name(trace.dofs[j])) +
-                       " does not move in the trace: nothing to plot");
-    }
-    any_moves = any_moves || moves;
-  }
-  if (!any_moves) {
-    throw InputError(args.input + ": no DOF moves in the trace: nothing to plot");
-  }
-  return trace.warnings;
-}
-
-// An output that is the same file as an input or as the other output would replace it (the PNG
-// is renamed over --out; the script writes --meta). Throws InputError naming both.
+// An output that is the same file as an input or as the other output would replace it (--out
+// and --meta are renamed over their targets). Throws InputError naming both.
 void check_outputs_apart(const PlotArgs& args, bool is_trace) {
   std::vector<std::pair<std::string, std::string>> inputs{
       {is_trace ? "the trace" : "the cycles CSV", args.input}};
@@ -313,33 +160,6 @@ bool is_png(const fs::path& path, std::uintmax_t& size) {
   return in && std::memcmp(head.data(), kPngSignature.data(), head.size()) == 0;
 }
 
-// The shortest text that reads back as `v` (to_string would print 1e-7 as 0.000000).
-std::string number_text(double v) {
-  std::array<char, 32> buf{};
-  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return ec == std::errc() ? std::string(buf.data(), end) : std::to_string(v);
-}
-
-// Removes the temporary PNG unless released.
-class TempPath {
- public:
-  explicit TempPath(fs::path p) : path_(std::move(p)) {}
-  TempPath(const TempPath&) = delete;
-  TempPath& operator=(const TempPath&) = delete;
-  ~TempPath() {
-    if (!released_) {
-      std::error_code ignored;
-      fs::remove(path_, ignored);
-    }
-  }
-  const fs::path& path() const { return path_; }
-  void release() { released_ = true; }
-
- private:
-  fs::path path_;
-  bool released_ = false;
-};
-
 void add_common_options(CLI::App* cmd, PlotArgs& args, const char* input_help) {
   cmd->add_option("input", args.input, input_help)->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args.out, "PNG file to write (written whole or not at all)")->required();
@@ -399,28 +219,10 @@ CLI::App* add_plot_command(CLI::App& app, PlotArgs& args) {
 int run_plot(const PlotArgs& args) {
   const bool is_trace = args.kind == PlotArgs::Kind::kTrace;
   const std::string name = is_trace ? "mpos plot trace" : "mpos plot run";
+  // The inputs are read by the script (it says what is wrong with them, file:line, and exits
+  // 2); here only what the script cannot know: whether an output would replace an input.
   try {
     check_outputs_apart(args, is_trace);
-    if (is_trace) {
-      for (const std::string& w : check_trace(args)) {
-        std::cerr << name << ": warning: " << w << "\n";
-      }
-    } else {
-      check_cycles_csv(args.input);
-      if (!args.faults.empty()) {
-        check_faults_csv(args.faults);
-      }
-      if (!args.dof.empty()) {
-        for (const std::string& d : split_list(args.dof)) {
-          if (!dof_from_name(d)) {
-            throw InputError("--dof: unknown DOF '" + d + "' (X, Y, Z, A, B, C)");
-          }
-        }
-      }
-    }
-  } catch (const FileError& e) {
-    std::cerr << name << ": " << e.what() << "\n";
-    return kExitBadInput;
   } catch (const InputError& e) {
     std::cerr << name << ": " << e.what() << "\n";
     return kExitBadInput;
@@ -433,33 +235,37 @@ int run_plot(const PlotArgs& args) {
                  ")\n";
     return kExitFailure;
   }
-  const fs::path out(args.out);
-  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  std::string temp_name(1, '.');  // (not "." + string: GCC 12 warns falsely, -Wrestrict)
-  temp_name += out.filename().string();
-  temp_name += ".tmp-" + std::to_string(::getpid()) + ".png";
-  TempPath temp(dir / temp_name);
-
-  std::vector<std::string> argv{python_interpreter(), script->string(), is_trace ? "trace" : "run",
-                                args.input,           "--out",          temp.path().string()};
-  const auto pass = [&argv](const char* option, const std::string& value) {
-    if (!value.empty()) {
-      argv.emplace_back(option);
-      argv.push_back(value);
-    }
-  };
-  pass("--meta", args.meta);
-  pass("--title", args.title);
-  pass("--dof", args.dof);
-  if (!is_trace) {
-    pass("--tolerance-mm", number_text(args.tolerance_mm));
-    pass("--tolerance-deg", number_text(args.tolerance_deg));
-    pass("--actuation", args.actuation);
-    pass("--faults", args.faults);
-  }
-
+  // The script writes the PNG and the sidecar into their atomic files' temporary files; they
+  // replace --out and --meta only once the PNG is checked (an AtomicFile not committed removes
+  // its temporary file).
+  std::optional<AtomicFile> png;
+  std::optional<AtomicFile> meta;
   int status = 0;
   try {
+    png.emplace(args.out);
+    if (!args.meta.empty()) {
+      meta.emplace(args.meta);
+    }
+    std::vector<std::string> argv{
+        python_interpreter(), script->string(), is_trace ? "trace" : "run",
+        args.input,           "--out",          png->temp_path().string()};
+    const auto pass = [&argv](const char* option, const std::string& value) {
+      if (!value.empty()) {
+        argv.emplace_back(option);
+        argv.push_back(value);
+      }
+    };
+    if (meta) {
+      pass("--meta", meta->temp_path().string());
+    }
+    pass("--title", args.title);
+    pass("--dof", args.dof);
+    if (!is_trace) {
+      pass("--tolerance-mm", format_number(args.tolerance_mm));
+      pass("--tolerance-deg", format_number(args.tolerance_deg));
+      pass("--actuation", args.actuation);
+      pass("--faults", args.faults);
+    }
     status = run_script(argv);
   } catch (const std::runtime_error& e) {
     std::cerr << name << ": " << e.what() << "\n";
@@ -476,18 +282,20 @@ int run_plot(const PlotArgs& args) {
     return kExitFailure;
   }
   std::uintmax_t size = 0;
-  if (!is_png(temp.path(), size)) {
-    std::cerr << name << ": " << kScriptName << " wrote no PNG (" << temp.path().string()
+  if (!is_png(png->temp_path(), size)) {
+    std::cerr << name << ": " << kScriptName << " wrote no PNG (" << png->temp_path().string()
               << " is missing, empty or not a PNG)\n";
     return kExitFailure;
   }
-  std::error_code ec;
-  fs::rename(temp.path(), out, ec);
-  if (ec) {
-    std::cerr << name << ": cannot write " << args.out << ": " << ec.message() << "\n";
+  try {
+    png->commit();
+    if (meta) {
+      meta->commit();
+    }
+  } catch (const std::runtime_error& e) {
+    std::cerr << name << ": " << e.what() << "\n";
     return kExitFailure;
   }
-  temp.release();
   std::cout << "Plot written to " << args.out << " (" << size << " bytes)\n";
   if (!args.meta.empty()) {
     std::cout << "What was plotted: " << args.meta << "\n";

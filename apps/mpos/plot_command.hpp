@@ -6,8 +6,10 @@
 //   run:   Figs. 6-7, the actuation per controlled DOF (with the ±tolerance band) and the signal
 //          deviations Δs over time, from a cycles CSV of `mpos record`; state changes and faults
 //          marked.
-// The input is checked here first (a trace is parsed by read_trace, a cycles CSV's header and
-// row widths are checked), so errors name file:line:column as `mpos solve` does.
+// The script reads its inputs itself and reports what is wrong with them (file:line[:column],
+// exit 2); here only the outputs are checked against the inputs. The PNG and the --meta JSON
+// are written through mpos's one atomic file write (training/atomic_file.hpp): the script
+// writes their temporary files, which replace --out and --meta once the PNG is checked.
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -34,7 +36,7 @@ CLI::App* add_plot_command(CLI::App& app, PlotArgs& args);
 
 // 0 written; 2 bad input (malformed file, unknown DOF, nothing to plot, an output naming an
 // input); 1 the plot could not be made (no python3/matplotlib, the script failed, the PNG is
-// missing or empty). A trace's read warnings (no end line: it may be cut) go to stderr.
+// missing or empty). The script prints a trace's warnings (no end line: it may be cut).
 int run_plot(const PlotArgs& args);
 
 }  // namespace mpos::cli

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "atomic_output.hpp"
 #include "exit_codes.hpp"
 #include "mpos/telemetry/record_csv.hpp"
 #include "mpos/telemetry/records.hpp"
 #include "mpos/telemetry/subscriber.hpp"
+#include "mpos/training/atomic_file.hpp"
 #include "name_lists.hpp"
 #include "same_file.hpp"
 #include "telemetry_options.hpp"
@@ -148,8 +148,8 @@ class Recording {
 
   const RecordArgs& args_;
   Subscriber& sub_;
-  AtomicOutput cycles_;
-  std::optional<AtomicOutput> faults_;
+  AtomicFile cycles_;
+  std::optional<AtomicFile> faults_;
   std::optional<CycleCsvWriter> cycle_csv_;
   std::optional<FaultCsvWriter> fault_csv_;
   std::optional<StatusRecord> status_;

@@ -2,7 +2,6 @@
 # heap use, exceptions or locale on the RT path. See README.md.
 set(MPOS_RSI_SOURCES
   src/format_sensor_reply.cpp
-  src/number_text.cpp
   src/packet_extractor.cpp
   src/parse_result.cpp
   src/parse_robot_packet.cpp
@@ -14,7 +13,8 @@ list(TRANSFORM MPOS_RSI_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
 add_library(mpos_rsi STATIC ${MPOS_RSI_SOURCES})
 target_include_directories(mpos_rsi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mpos_rsi PUBLIC mpos_hal PRIVATE mpos_warnings)
+# Numbers are read and written by mpos_text's heap-free core, the one all of mpos uses.
+target_link_libraries(mpos_rsi PUBLIC mpos_hal PRIVATE mpos_text mpos_warnings)
 
 if(MPOS_BUILD_TESTS)
   mpos_add_gtest(rsi_tests
@@ -40,12 +40,13 @@ if(MPOS_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "MPOS_FUZZ needs clang (libFuzzer); configure with CC=clang CXX=clang++")
   endif()
-  # The codec is compiled into the fuzzer itself so that it gets coverage instrumentation while
-  # mpos_rsi stays a plain library for everything else in the tree.
+  # The codec and the number core it uses (mpos_text) are compiled into the fuzzer itself so
+  # that they get coverage instrumentation while both stay plain libraries for everything else.
   set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
                  -fno-omit-frame-pointer)
-  add_executable(fuzz_rsi_parser fuzz/fuzz_rsi_parser.cpp ${MPOS_RSI_SOURCES})
-  target_include_directories(fuzz_rsi_parser PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  add_executable(fuzz_rsi_parser fuzz/fuzz_rsi_parser.cpp ${MPOS_RSI_SOURCES} ${MPOS_TEXT_SOURCES})
+  target_include_directories(fuzz_rsi_parser PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
+                             ${MPOS_TEXT_INCLUDE_DIR})
   target_link_libraries(fuzz_rsi_parser PRIVATE mpos_hal mpos_warnings)
   target_compile_options(fuzz_rsi_parser PRIVATE ${fuzz_flags})
   target_link_options(fuzz_rsi_parser PRIVATE ${fuzz_flags})

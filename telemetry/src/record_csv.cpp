@@ -1,62 +1,15 @@
 #include "mpos/telemetry/record_csv.hpp"
 
 #include <algorithm>
-#include <array>
-#include <charconv>
 #include <string_view>
-#include <system_error>
-#include <utility>
+
+#include "mpos/training/csv.hpp"
 
 namespace mpos::telemetry {
 
 namespace {
 
-// Builds one CSV line field by field.
-class Row {
- public:
-  explicit Row(std::size_t reserve = 0) { text_.reserve(reserve); }
-
-  void field(std::string_view text) {
-    separate();
-    if (text.find_first_of(",\"\r\n") == std::string_view::npos) {
-      text_ += text;
-      return;
-    }
-    text_ += '"';
-    for (const char c : text) {
-      if (c == '"') {
-        text_ += '"';
-      }
-      text_ += c;
-    }
-    text_ += '"';
-  }
-
-  void empty() { separate(); }
-
-  template <typename T>
-  void number(T value) {
-    std::array<char, 32> buf{};
-    const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);
-    field(ec == std::errc()
-              ? std::string_view(buf.data(), static_cast<std::size_t>(end - buf.data()))
-              : std::string_view("?"));
-  }
-  void number(std::uint8_t value) { number(static_cast<unsigned>(value)); }
-
-  std::string take() { return std::move(text_); }
-
- private:
-  void separate() {
-    if (!first_) {
-      text_ += ',';
-    }
-    first_ = false;
-  }
-
-  std::string text_;
-  bool first_ = true;
-};
+using csv::Row;
 
 std::vector<std::string> column_names(const std::vector<std::string>& names) {
   std::vector<std::string> out;

@@ -1,9 +1,9 @@
-// The CSV files of `mpos record`: header, fixed column order, exact numbers, quoting.
+// The CSV files of `mpos record`: header, fixed column order, exact numbers, quoting; read back
+// with mpos's one CSV reader (training/csv.hpp).
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -11,31 +11,24 @@
 #include <vector>
 
 #include "mpos/telemetry/record_csv.hpp"
+#include "mpos/training/csv.hpp"
+#include "mpos/training/number_text.hpp"
 #include "test_support.hpp"
 
 namespace mpos::telemetry {
 namespace {
 
 std::vector<std::string> split(const std::string& line) {
+  csv::Reader reader(line, "line");
+  EXPECT_TRUE(reader.next_line());
   std::vector<std::string> out;
-  std::string field;
-  for (const char c : line) {
-    if (c == ',') {
-      out.push_back(field);
-      field.clear();
-    } else {
-      field += c;
-    }
+  for (const csv::Field& f : reader.fields()) {
+    out.emplace_back(f.text);
   }
-  out.push_back(field);
   return out;
 }
 
-double parse_double(const std::string& s) {
-  double v = 0.0;
-  std::from_chars(s.data(), s.data() + s.size(), v);
-  return v;
-}
+double parse_double(const std::string& s) { return parse_number(s).value_or(-999.0); }
 
 TEST(TelemetryCsv, CycleHeaderHasTheDocumentedColumns) {
   const std::vector<std::string> h = split(cycle_csv_header({"laser", "cam"}));
@@ -116,6 +109,9 @@ TEST(TelemetryCsv, FaultRowsQuoteTextWithCommasAndQuotes) {
       "test-daemon,7000003,503,5,9,\"fault number 3, with a comma and a \"\"quote\"\"\"\n"
       ",7000003,503,5,9,plain\n";
   EXPECT_EQ(out.str(), expected);
+  const std::vector<std::string> back = split(fault_csv_row(testing::make_fault(3)));
+  ASSERT_EQ(back.size(), 6U);
+  EXPECT_EQ(back[5], testing::make_fault(3).text);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -10,6 +11,7 @@
 #include <stdexcept>
 
 #include "mpos/training/atomic_file.hpp"
+#include "mpos/training/csv.hpp"
 #include "mpos/training/file_error.hpp"
 #include "mpos/training/number_text.hpp"
 #include "mpos/training/trace.hpp"
@@ -23,26 +25,6 @@ constexpr std::string_view kRequiredKeys[] = {"dof", "signals", "nominal_r", "no
 bool is_required_key(std::string_view key) {
   return std::find(std::begin(kRequiredKeys), std::end(kRequiredKeys), key) !=
          std::end(kRequiredKeys);
-}
-
-// One comma-separated field with the 1-based column where it starts in its line.
-struct Field {
-  std::string_view text;
-  std::size_t column;
-};
-
-std::vector<Field> split_fields(std::string_view line, std::size_t first_column) {
-  std::vector<Field> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
-    fields.push_back({line.substr(start, end - start), first_column + start});
-    if (comma == std::string_view::npos) {
-      return fields;
-    }
-    start = comma + 1;
-  }
 }
 
 struct MetadataEntry {
@@ -82,47 +64,21 @@ std::optional<KeyValue> split_key_value(std::string_view line) {
 // The key of the last line, `# end: N rows`.
 constexpr std::string_view kEndKey = "end";
 
-// Reads the text line by line, keeping the 1-based line number; strips a trailing CR.
-class LineReader {
- public:
-  explicit LineReader(std::string_view text) : text_(text) {}
-  bool next(std::string_view& line) {
-    if (pos_ > text_.size() || (pos_ == text_.size() && !text_.empty() && text_.back() == '\n')) {
-      return false;
-    }
-    const std::size_t nl = text_.find('\n', pos_);
-    const std::size_t end = nl == std::string_view::npos ? text_.size() : nl;
-    line = text_.substr(pos_, end - pos_);
-    if (!line.empty() && line.back() == '\r') {
-      line.remove_suffix(1);
-    }
-    pos_ = end + 1;
-    ++number_;
-    return true;
-  }
-  std::size_t number() const { return number_; }
-
- private:
-  std::string_view text_;
-  std::size_t pos_ = 0;
-  std::size_t number_ = 0;
-};
-
 class TraceParser {
  public:
-  explicit TraceParser(const std::string& source) : source_(source) {}
+  TraceParser(std::string_view text, const std::string& source)
+      : source_(source), text_(text), csv_(text, source) {}
 
-  Trace parse(std::string_view text) {
-    check_bytes(text);
-    LineReader lines(text);
-    std::string_view line;
-    if (!lines.next(line) || trim(line) != kTraceMagic) {
+  Trace parse() {
+    check_bytes(text_);
+    if (!csv_.next_line() || trim(csv_.line()) != kTraceMagic) {
       fail(1, 1, std::string("expected the first line to be '") + kTraceMagic + "'");
     }
     bool header_seen = false;
     std::size_t end_line = 0;  // the line number of `# end: N rows`, once read
-    while (lines.next(line)) {
-      const std::size_t n = lines.number();
+    while (csv_.next_line()) {
+      const std::string_view line = csv_.line();
+      const std::size_t n = csv_.line_number();
       if (end_line != 0) {
         fail(n, 1,
              "nothing may follow the end line (line " + std::to_string(end_line) +
@@ -144,22 +100,23 @@ class TraceParser {
       }
       if (!header_seen) {
         apply_metadata(n);
-        check_header(line, n);
+        check_header(n);
         header_seen = true;
         continue;
       }
-      read_row(line, n);
+      read_row(n);
     }
+    const std::size_t last = csv_.line_number();
     if (!header_seen) {
-      apply_metadata(lines.number() + 1);
-      fail(lines.number() + 1, 0,
+      apply_metadata(last + 1);
+      fail(last + 1, 0,
            "expected the header row " + expected_header_text() + ", found the end of the file");
     }
     if (end_line == 0) {
-      trace_.warnings.push_back(
-          source_ + ": no end line ('# end: N rows'): the file may be cut short (" +
-          std::to_string(rows_) + " data rows read, up to line " + std::to_string(lines.number()) +
-          "); traces written by mpos end with one");
+      trace_.warnings.push_back(source_ +
+                                ": no end line ('# end: N rows'): the file may be cut short (" +
+                                std::to_string(rows_) + " data rows read, up to line " +
+                                std::to_string(last) + "); traces written by mpos end with one");
     }
     return finish();
   }
@@ -213,12 +170,14 @@ class TraceParser {
 
   // `# end: N rows`, N the number of data rows above it.
   void read_end_line(std::string_view line, const KeyValue& kv, std::size_t n) const {
+    constexpr std::string_view kRows = " rows";
     const std::string_view value = trim(line.substr(kv.value_pos));
-    std::size_t count = 0;
-    const char* const last = value.data() + value.size();
-    const auto [ptr, ec] = std::from_chars(value.data(), last, count);
-    if (ec != std::errc() ||
-        std::string_view(ptr, static_cast<std::size_t>(last - ptr)) != " rows") {
+    std::uint64_t count = 0;
+    const std::string_view digits =
+        value.substr(0, value.size() - std::min(value.size(), kRows.size()));
+    if (!value.ends_with(kRows) || digits.empty() ||
+        !std::isdigit(static_cast<unsigned char>(digits.front())) ||
+        text::parse_integer(digits, count) != text::NumberStatus::ok) {
       fail(n, 1,
            "the end line is incomplete or malformed (was the file cut?): expected '# end: " +
                std::to_string(rows_) + " rows', found '" + std::string(line.substr(0, 60)) + "'");
@@ -242,7 +201,7 @@ class TraceParser {
 
   void apply_metadata(std::size_t header_line) {
     const MetadataEntry& dof = required("dof", header_line);
-    for (const Field& f : split_fields(dof.value, dof.value_column)) {
+    for (const csv::Field& f : csv_.split(dof.value, dof.value_column, dof.line)) {
       const std::string_view name = trim(f.text);
       const auto d = dof_from_name(name);
       if (!d) {
@@ -256,7 +215,7 @@ class TraceParser {
     }
 
     const MetadataEntry& sig = required("signals", header_line);
-    for (const Field& f : split_fields(sig.value, sig.value_column)) {
+    for (const csv::Field& f : csv_.split(sig.value, sig.value_column, sig.line)) {
       const std::string name(trim(f.text));
       if (!is_valid_signal_name(name)) {
         fail(sig.line, f.column, "signal name '" + name + "' is not made of [A-Za-z0-9_.-]+");
@@ -283,8 +242,8 @@ class TraceParser {
   }
 
   Eigen::VectorXd read_vector(const MetadataEntry& e, std::size_t count, const char* key,
-                              const char* per) const {
-    const auto fields = split_fields(e.value, e.value_column);
+                              const char* per) {
+    const std::vector<csv::Field>& fields = csv_.split(e.value, e.value_column, e.line);
     if (fields.size() != count) {
       fail(e.line, e.value_column,
            std::string(key) + " has " + std::to_string(fields.size()) + " values, expected " +
@@ -320,8 +279,8 @@ class TraceParser {
     return "'" + text + "'";
   }
 
-  void check_header(std::string_view line, std::size_t n) {
-    const auto fields = split_fields(line, 1);
+  void check_header(std::size_t n) {
+    const std::vector<csv::Field>& fields = csv_.fields();
     const auto expected = expected_header();
     for (std::size_t i = 0; i < std::min(fields.size(), expected.size()); ++i) {
       if (trim(fields[i].text) != expected[i]) {
@@ -338,14 +297,9 @@ class TraceParser {
     columns_ = expected.size();
   }
 
-  void read_row(std::string_view line, std::size_t n) {
-    const auto fields = split_fields(line, 1);
-    if (fields.size() != columns_) {
-      const std::size_t col = fields.size() > columns_ ? fields[columns_].column : line.size() + 1;
-      fail(n, col,
-           "row has " + std::to_string(fields.size()) + " columns, expected " +
-               std::to_string(columns_));
-    }
+  void read_row(std::size_t n) {
+    const std::vector<csv::Field>& fields = csv_.fields();
+    csv_.expect_fields(columns_);
     const std::size_t m = trace_.dofs.size();
     for (std::size_t i = 0; i < columns_; ++i) {
       const std::string_view text = trim(fields[i].text);
@@ -388,6 +342,8 @@ class TraceParser {
   }
 
   const std::string& source_;
+  std::string_view text_;
+  csv::Reader csv_;
   std::map<std::string, MetadataEntry> metadata_;
   std::vector<std::string> order_;
   Trace trace_;
@@ -397,11 +353,11 @@ class TraceParser {
 };
 
 std::string join_numbers(const Eigen::VectorXd& v) {
-  std::string text;
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    text += (i == 0 ? "" : ",") + format_number(v[i]);
+  csv::Row row;
+  for (const double x : v) {
+    row.number(x);
   }
-  return text;
+  return row.take();
 }
 
 void check_consistent(const Trace& trace) {
@@ -445,7 +401,7 @@ bool is_valid_signal_name(std::string_view name) {
 }
 
 Trace parse_trace(std::string_view text, const std::string& source) {
-  return TraceParser(source).parse(text);
+  return TraceParser(text, source).parse();
 }
 
 Trace read_trace(const std::filesystem::path& path) {
@@ -476,24 +432,27 @@ std::string format_trace(const Trace& trace) {
   for (const auto& [key, value] : trace.metadata) {
     out += "# " + key + ": " + value + "\n";
   }
-  out += "t";
+  csv::Row row(24 * (1 + trace.dofs.size() + trace.signals.size()));
+  row.field("t");
   for (Dof d : trace.dofs) {
-    out += "," + std::string(dof_name(d));
+    row.field(dof_name(d));
   }
   for (const std::string& name : trace.signals) {
-    out += "," + name;
+    row.field(name);
   }
-  out += "\n";
-  for (Eigen::Index row = 0; row < trace.t.size(); ++row) {
-    out += format_number(trace.t[row]);
+  out += row.str();
+  out += '\n';
+  for (Eigen::Index k = 0; k < trace.t.size(); ++k) {
+    row.clear();
+    row.number(trace.t[k]);
     for (Eigen::Index j = 0; j < trace.r.cols(); ++j) {
-      out += "," + format_number(trace.r(row, j));
+      row.number(trace.r(k, j));
     }
     for (Eigen::Index i = 0; i < trace.s.cols(); ++i) {
-      const double v = trace.s(row, i);
-      out += "," + (std::isnan(v) ? std::string("nan") : format_number(v));
+      row.number(trace.s(k, i));  // NaN, an invalid sample: nan
     }
-    out += "\n";
+    out += row.str();
+    out += '\n';
   }
   out += "# " + std::string(kEndKey) + ": " + std::to_string(trace.t.size()) + " rows\n";
   return out;

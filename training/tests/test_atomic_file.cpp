@@ -1,10 +1,12 @@
-// The atomic write of traces and models: its temporary file is named after the target and the
-// writer's pid, `.<name>.tmp.<pid>.<n>`, so that one left by a killed writer is recognised and
-// removed by the next write of the same target.
+// mpos's one atomic file write (traces, models, `mpos record`'s CSV, `mpos plot`'s PNG, the
+// simulators' logs): its temporary file is named after the target and the writer's pid,
+// `.<name>.tmp.<pid>.<n>`, so that one left by a killed writer is recognised and removed by the
+// next write of the same target; it is removed on every failure; files get 0644 less the umask.
 
 #include <gtest/gtest.h>
 
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include "temp_dir.hpp"
@@ -123,6 +125,104 @@ TEST(AtomicFile, AWriteKilledHalfwayLeavesATemporaryFileTheNextWriteRemoves) {
   write_file_atomically(target, "new\n");
   EXPECT_EQ(read_text(target), "new\n");
   EXPECT_EQ(names_in(dir.path()), std::set<std::string>{"model.json"});
+}
+
+TEST(AtomicFile, StreamsAndPublishesOnlyOnCommit) {
+  const TempDir dir;
+  const fs::path target = dir / "cycles.csv";
+  write_text(target, "old\n");
+  {
+    AtomicFile file(target);
+    EXPECT_EQ(file.target(), target);
+    EXPECT_EQ(file.temp_path().parent_path(), dir.path());
+    EXPECT_EQ(file.temp_path().filename().string().rfind(
+                  ".cycles.csv.tmp." + std::to_string(::getpid()) + ".", 0),
+              0U);
+    file.stream() << "a,b\n";
+    for (int i = 0; i < 100000; ++i) {  // more than the stream's buffer
+      file.stream() << i << ',' << i * 2 << '\n';
+    }
+    file.write("end\n");
+    EXPECT_TRUE(file.good());
+    EXPECT_EQ(read_text(target), "old\n");  // nothing published yet
+    file.commit();
+  }
+  const std::string text = read_text(target);
+  EXPECT_EQ(text.rfind("a,b\n0,0\n1,2\n", 0), 0U);
+  EXPECT_TRUE(text.ends_with("99999,199998\nend\n"));
+  EXPECT_EQ(names_in(dir.path()), std::set<std::string>{"cycles.csv"});
+}
+
+TEST(AtomicFile, WithoutACommitTheTemporaryFileGoesAndTheTargetStays) {
+  const TempDir dir;
+  write_text(dir / "t.csv", "old\n");
+  {
+    AtomicFile file(dir / "t.csv");
+    file.write("half a fi");
+    EXPECT_EQ(names_in(dir.path()).size(), 2U);
+  }
+  EXPECT_EQ(read_text(dir / "t.csv"), "old\n");
+  EXPECT_EQ(names_in(dir.path()), std::set<std::string>{"t.csv"});
+}
+
+// A failed rename (here: the target is a directory) removes the temporary file at once.
+TEST(AtomicFile, AFailedCommitRemovesTheTemporaryFileAndNamesTheStep) {
+  const TempDir dir;
+  fs::create_directory(dir / "taken");
+  fs::create_directory(dir / "taken" / "inside");  // not empty: rename over it fails
+  AtomicFile file(dir / "taken");
+  file.write("x");
+  try {
+    file.commit();
+    FAIL() << "commit over a non-empty directory succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write " + (dir / "taken").string() + ": renaming"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(names_in(dir.path()), std::set<std::string>{"taken"});
+  EXPECT_THROW(file.commit(), std::runtime_error);
+}
+
+TEST(AtomicFile, ADirectoryThatCannotBeWrittenIsNamed) {
+  try {
+    write_file_atomically("/nonexistent-dir/x.csv", "x");
+    FAIL() << "wrote into a directory that does not exist";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write /nonexistent-dir/x.csv: creating a "
+                                         "temporary file beside it"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// One permission policy: 0644 less the umask, also for a target that had another mode.
+TEST(AtomicFile, FilesGetMode0644LessTheUmask) {
+  const TempDir dir;
+  write_text(dir / "old", "x");
+  fs::permissions(dir / "old", fs::perms::owner_read);
+  const mode_t before = ::umask(022);
+  write_file_atomically(dir / "a", "x");
+  write_file_atomically(dir / "old", "y");
+  ::umask(077);
+  write_file_atomically(dir / "b", "x");
+  ::umask(before);
+  const auto mode = [](const fs::path& p) { return fs::status(p).permissions() & fs::perms::all; };
+  using P = fs::perms;
+  EXPECT_EQ(mode(dir / "a"), P::owner_read | P::owner_write | P::group_read | P::others_read);
+  EXPECT_EQ(mode(dir / "old"), P::owner_read | P::owner_write | P::group_read | P::others_read);
+  EXPECT_EQ(mode(dir / "b"), P::owner_read | P::owner_write);
+}
+
+// A program that writes a file by name (the plot script) writes the temporary file; commit()
+// publishes what it wrote.
+TEST(AtomicFile, AnotherWriterMayFillTheTemporaryFile) {
+  const TempDir dir;
+  AtomicFile file(dir / "plot.png");
+  write_text(file.temp_path(), "\x89PNG...");
+  file.commit();
+  EXPECT_EQ(read_text(dir / "plot.png"), "\x89PNG...");
+  EXPECT_EQ(names_in(dir.path()), std::set<std::string>{"plot.png"});
 }
 
 // The two writers that use it: traces and models.

@@ -295,8 +295,12 @@ TEST(CellSimProcess, AppliesRelativeCorrectionsAndRecordsTheLargestStep) {
   EXPECT_EQ(sim.stop(), 0);
   EXPECT_NE(sim.log().find("exiting after"), std::string::npos) << sim.log();
 
-  // The CSV is complete once the simulator has exited: one row per cycle.
-  EXPECT_FALSE(std::filesystem::exists(sim.csv_path() + ".tmp"));
+  // The CSV is complete once the simulator has exited (its temporary file, `.cycles.csv.tmp.*`,
+  // renamed): one row per cycle.
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(sim.csv_path()).parent_path())) {
+    EXPECT_NE(entry.path().filename().string().rfind(".cycles.csv.tmp.", 0), 0U) << entry.path();
+  }
   std::ifstream csv(sim.csv_path());
   std::string line;
   ASSERT_TRUE(std::getline(csv, line));

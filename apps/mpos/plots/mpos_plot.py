@@ -23,8 +23,13 @@ run (Figs. 6 and 7): from a cycles CSV of `mpos record`, against the time since 
 --meta writes JSON saying what was drawn: the rows read, the panels and the points of every
 series (the tests compare them with the input).
 
+The script reads its inputs itself, by the rules mpos writes them with (training/csv.hpp,
+mpos/text/number_text.hpp, training/trace.hpp): '#' lines are comments (in a trace, metadata
+before the header row, and the `# end: N rows` trailer after the data, whose N must match),
+then the header row, then one record per line with RFC 4180 quotes. What is wrong is said as
+file:line[:column] on stderr.
+
 Exit codes: 0 written; 2 the input cannot be plotted (why on stderr); 3 matplotlib is missing.
-`mpos plot` checks its input before it runs this, so 2 is rare from there.
 """
 
 import argparse
@@ -32,6 +37,7 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 
 EXIT_BAD_INPUT = 2
@@ -62,14 +68,131 @@ def load_pyplot():
     return plt
 
 
+def located(path, line, column=0):
+    """file:line[:column], as mpos's C++ readers locate errors."""
+    return f"{path}:{line}:{column}" if column else f"{path}:{line}"
+
+
+BLANKS = " \t\r\n"
+DECIMAL = re.compile(r"-?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z")
+SPECIAL = {"nan", "-nan", "inf", "-inf", "infinity", "-infinity"}
+
+
+def parse_number(text):
+    """mpos's number rule (mpos/text/number_text.hpp): the whole text after trimming blanks and
+    one leading '+', a decimal number (no hex, no '_') or nan / inf / infinity in any case;
+    None for anything else and for a value beyond double's range (also one that would read as
+    0, such as 1e-400)."""
+    t = text.strip(BLANKS)
+    if len(t) > 1 and t[0] == "+" and t[1] not in "+-":
+        t = t[1:]
+    if t.lower() in SPECIAL:
+        return float(t)
+    if not DECIMAL.match(t):
+        return None
+    value = float(t)
+    mantissa = re.split("[eE]", t)[0]
+    if math.isinf(value) or (value == 0.0 and any(c in "123456789" for c in mantissa)):
+        return None
+    return value
+
+
 def number(text, where):
-    text = text.strip()
-    if text == "":
+    """A value of a data row: empty is NaN (an invalid sample)."""
+    if text.strip(BLANKS) == "":
         return math.nan
+    value = parse_number(text)
+    if value is None:
+        raise InputError(f"{where}: '{text.strip(BLANKS)}' is not a number")
+    return value
+
+
+def read_lines(path):
+    """The file's lines without their LF or CRLF, numbered from 1 (a final line break ends the
+    last line). A byte-order mark, a NUL byte or text that is not UTF-8 is an error."""
     try:
-        return float(text)
-    except ValueError:
-        raise InputError(f"{where}: '{text}' is not a number") from None
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as e:
+        raise InputError(f"{path}: cannot open: {e.strerror}") from None
+    if data.startswith(b"\xef\xbb\xbf"):
+        raise InputError(f"{located(path, 1, 1)}: UTF-8 byte-order mark: save the file without BOM")
+    if data.startswith(b"\xff\xfe") or data.startswith(b"\xfe\xff"):
+        raise InputError(f"{located(path, 1, 1)}: UTF-16 byte-order mark: save the file as UTF-8 "
+                         "without BOM")
+    nul = data.find(b"\0")
+    if nul >= 0:
+        where = located(path, data.count(b"\n", 0, nul) + 1, nul - data.rfind(b"\n", 0, nul))
+        raise InputError(f"{where}: NUL byte: not a text file (a damaged or binary file?)")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
+        raise InputError(f"{located(path, line)}: not UTF-8 text") from None
+    lines = text.split("\n")
+    if text.endswith("\n"):
+        lines.pop()
+    return [(n, line[:-1] if line.endswith("\r") else line) for n, line in enumerate(lines, 1)]
+
+
+def split_fields(line, path, lineno, first_column=1):
+    """One line's fields as (text, column), by mpos's CSV rule (training/csv.hpp): commas
+    between fields; a field that starts with a quote runs to its closing quote, "" inside
+    standing for one quote, and only a comma or the end of the line may follow it."""
+    fields = []
+    i = 0
+    while True:
+        column = first_column + i
+        if i < len(line) and line[i] == '"':
+            i += 1
+            text = []
+            while True:
+                quote = line.find('"', i)
+                if quote < 0:
+                    raise InputError(f"{located(path, lineno, column)}: the quote that opens this "
+                                     "field is not closed on its line")
+                if line.startswith('""', quote):
+                    text.append(line[i:quote + 1])
+                    i = quote + 2
+                    continue
+                text.append(line[i:quote])
+                i = quote + 1
+                break
+            if i < len(line) and line[i] != ",":
+                raise InputError(f"{located(path, lineno, first_column + i)}: text after the "
+                                 f"closing quote of the field at column {column} (expected ',' "
+                                 "or the end of the line)")
+            fields.append(("".join(text), column))
+        else:
+            comma = line.find(",", i)
+            end = len(line) if comma < 0 else comma
+            quote = line.find('"', i, end)
+            if quote >= 0:
+                raise InputError(f"{located(path, lineno, first_column + quote)}: a quote inside "
+                                 "an unquoted field (put the whole field in quotes and write the "
+                                 'quote as "")')
+            fields.append((line[i:end], column))
+            i = end
+        if i >= len(line):
+            return fields
+        i += 1
+
+
+END_LINE = re.compile(r"#\s*end:\s*(.*)\Z")
+
+
+def check_end_line(path, lineno, line, rows, what="file"):
+    """`# end: N rows`, N the number of data rows above it."""
+    value = END_LINE.match(line)
+    m = re.fullmatch(r"([0-9]+) rows", value.group(1).strip(BLANKS))
+    if not m:
+        raise InputError(f"{located(path, lineno, 1)}: the end line is incomplete or malformed "
+                         f"(was the file cut?): expected '# end: {rows} rows', found "
+                         f"'{line[:60]}'")
+    if int(m.group(1)) != rows:
+        raise InputError(f"{located(path, lineno, value.start(1) + 1)}: the end line says "
+                         f"{m.group(1)} rows, but the {what} has {rows} data rows (rows lost or "
+                         "added after it was written)")
 
 
 def finite_count(values):
@@ -110,50 +233,172 @@ def parse_units(text):
     return units
 
 
+SIGNAL_NAME = re.compile(r"[A-Za-z0-9_.-]+\Z")
+TRACE_MAGIC = "# mpos-trace v1"
+TRACE_KEYS = ("dof", "signals", "nominal_r", "nominal_s")
+KEY_VALUE = re.compile(r"# *([^:]*):")
+
+
 def read_trace(path):
-    meta = {}
+    """A trace (mpos-trace v1, training/trace.hpp), checked as `mpos solve` checks it: the magic
+    line; `# key: value` metadata before the header row (dof, signals, nominal_r, nominal_s
+    required); the header row t,<dofs>,<signals>; data rows of numbers (t and the DOFs finite; a
+    signal nan or empty when invalid); `# end: N rows` last. Without the end line the trace is
+    read with a warning that it may be cut."""
+    lines = read_lines(path)
+    if not lines or lines[0][1].strip(BLANKS) != TRACE_MAGIC:
+        raise InputError(f"{located(path, 1, 1)}: expected the first line to be '{TRACE_MAGIC}'")
+    meta = {}  # key: (value, line, column of the value)
     header = None
     rows = []
-    with open(path, newline="", encoding="utf-8") as f:
-        for lineno, line in enumerate(f, 1):
-            line = line.rstrip("\r\n")
-            if line.startswith("#"):
-                if header is None and ":" in line:
-                    key, _, value = line[1:].partition(":")
-                    meta.setdefault(key.strip(), value.strip())
-                continue
-            if not line.strip():
-                continue
-            fields = line.split(",")
+    end_line = 0
+    for lineno, line in lines[1:]:
+        if end_line:
+            found = "an empty line" if not line.strip(BLANKS) else f"'{line[:40]}'"
+            raise InputError(f"{located(path, lineno, 1)}: nothing may follow the end line (line "
+                             f"{end_line}) but its newline; found {found}")
+        if not line.strip(BLANKS):
+            continue
+        if line.startswith("#"):
+            kv = KEY_VALUE.match(line)
+            key = kv.group(1) if kv else ""
+            if not SIGNAL_NAME.match(key):
+                continue  # a comment
             if header is None:
-                header = [x.strip() for x in fields]
-                continue
-            if len(fields) != len(header):
-                raise InputError(f"{path}:{lineno}: {len(fields)} fields, the header has "
-                                 f"{len(header)}")
-            rows.append([number(x, f"{path}:{lineno}") for x in fields])
-    for key in ("dof", "signals", "nominal_r", "nominal_s"):
-        if key not in meta:
-            raise InputError(f"{path}: no '# {key}:' line (not an mpos-trace v1 file?)")
+                if key == "end":
+                    raise InputError(f"{located(path, lineno, kv.start(1) + 1)}: 'end' is not a "
+                                     "metadata key: '# end: N rows' is the last line of a trace, "
+                                     "after its data rows")
+                if key in meta:
+                    raise InputError(f"{located(path, lineno, kv.start(1) + 1)}: metadata key "
+                                     f"'{key}' given twice (first on line {meta[key][1]})")
+                value_at = kv.end()
+                while value_at < len(line) and line[value_at] == " ":
+                    value_at += 1
+                meta[key] = (line[value_at:].strip(BLANKS), lineno, value_at + 1)
+            elif key == "end":
+                check_end_line(path, lineno, line, len(rows), "trace")
+                end_line = lineno
+            continue
+        if header is None:
+            trace = trace_metadata(path, meta, lineno)
+            header = ["t"] + trace["dofs"] + trace["signals"]
+            check_trace_header(path, lineno, split_fields(line, path, lineno), header)
+            continue
+        rows.append(trace_row(path, lineno, line, header, len(trace["dofs"])))
+    last = lines[-1][0]
     if header is None:
-        raise InputError(f"{path}: no header row")
-    dofs = [x.strip() for x in meta["dof"].split(",")]
-    signals = [x.strip() for x in meta["signals"].split(",")]
-    r0 = [number(x, f"{path}: nominal_r") for x in meta["nominal_r"].split(",")]
-    s0 = [number(x, f"{path}: nominal_s") for x in meta["nominal_s"].split(",")]
-    if len(r0) != len(dofs) or len(s0) != len(signals):
-        raise InputError(f"{path}: nominal_r / nominal_s do not match dof / signals")
-    index = {name: i for i, name in enumerate(header)}
-    missing = [n for n in dofs + signals if n not in index]
-    if missing:
-        raise InputError(f"{path}: header lacks {', '.join(missing)}")
-    return {
-        "dofs": dofs, "signals": signals, "r0": r0, "s0": s0,
-        "units": parse_units(meta.get("units", "")),
-        "r": {d: [row[index[d]] for row in rows] for d in dofs},
-        "s": {s: [row[index[s]] for row in rows] for s in signals},
-        "rows": len(rows),
-    }
+        trace = trace_metadata(path, meta, last + 1)
+        expected = ",".join(["t"] + trace["dofs"] + trace["signals"])
+        raise InputError(f"{located(path, last + 1)}: expected the header row '{expected}', found "
+                         "the end of the file")
+    if not end_line:
+        warn(f"{path}: no end line ('# end: N rows'): the file may be cut short ({len(rows)} data "
+             f"rows read, up to line {last}); traces written by mpos end with one")
+    m = len(trace["dofs"])
+    trace["r"] = {d: [row[1 + j] for row in rows] for j, d in enumerate(trace["dofs"])}
+    trace["s"] = {s: [row[1 + m + k] for row in rows] for k, s in enumerate(trace["signals"])}
+    trace["rows"] = len(rows)
+    return trace
+
+
+def trace_metadata(path, meta, header_line):
+    """dof, signals, nominal_r, nominal_s and units from the metadata lines, checked."""
+    for key in TRACE_KEYS:
+        if key not in meta:
+            raise InputError(f"{located(path, header_line)}: missing the required metadata line "
+                             f"'# {key}: ...' before the header row (not an mpos-trace v1 file?)")
+
+    def names(key):
+        value, lineno, column = meta[key]
+        return [(text.strip(BLANKS), lineno, at)
+                for text, at in split_fields(value, path, lineno, column)]
+
+    dofs = []
+    for name, lineno, column in names("dof"):
+        if name not in DOFS:
+            raise InputError(f"{located(path, lineno, column)}: unknown DOF '{name}' (expected X, "
+                             "Y, Z, A, B or C)")
+        if name in dofs:
+            raise InputError(f"{located(path, lineno, column)}: DOF '{name}' listed twice")
+        dofs.append(name)
+    signals = []
+    for name, lineno, column in names("signals"):
+        if not SIGNAL_NAME.match(name):
+            raise InputError(f"{located(path, lineno, column)}: signal name '{name}' is not made "
+                             "of [A-Za-z0-9_.-]+")
+        if name == "t" or name in DOFS:
+            raise InputError(f"{located(path, lineno, column)}: signal name '{name}' would "
+                             "collide with the time or a DOF column")
+        if name in signals:
+            raise InputError(f"{located(path, lineno, column)}: signal '{name}' listed twice")
+        signals.append(name)
+
+    def vector(key, count, per):
+        value, lineno, column = meta[key]
+        fields = split_fields(value, path, lineno, column)
+        if len(fields) != count:
+            raise InputError(f"{located(path, lineno, column)}: {key} has {len(fields)} values, "
+                             f"expected {count} (one per {per})")
+        out = []
+        for text, at in fields:
+            v = parse_number(text)
+            if v is None or not math.isfinite(v):
+                raise InputError(f"{located(path, lineno, at)}: {key}: expected a finite number, "
+                                 f"found '{text.strip(BLANKS)}'")
+            out.append(v)
+        return out
+
+    return {"dofs": dofs, "signals": signals, "r0": vector("nominal_r", len(dofs), "DOF"),
+            "s0": vector("nominal_s", len(signals), "signal"),
+            "units": parse_units(meta.get("units", ("",))[0])}
+
+
+def check_trace_header(path, lineno, fields, expected):
+    for i, ((name, column), want) in enumerate(zip(fields, expected)):
+        if name.strip(BLANKS) != want:
+            raise InputError(f"{located(path, lineno, column)}: header column {i + 1}: expected "
+                             f"'{want}' (from the metadata), found '{name.strip(BLANKS)}'")
+    if len(fields) != len(expected):
+        raise InputError(f"{located(path, lineno)}: header has {len(fields)} columns, expected "
+                         f"{len(expected)}: '{','.join(expected)}'")
+
+
+def expect_fields(path, lineno, fields, count, line_end_column):
+    """The row has `count` fields, or an error at the first one too many or the line's end."""
+    if len(fields) != count:
+        column = fields[count][1] if len(fields) > count else line_end_column
+        raise InputError(f"{located(path, lineno, column)}: row has {len(fields)} columns, "
+                         f"expected {count}")
+
+
+def trace_row(path, lineno, line, header, dof_count):
+    fields = split_fields(line, path, lineno)
+    expect_fields(path, lineno, fields, len(header), len(line) + 1)
+    values = []
+    for i, (text, column) in enumerate(fields):
+        is_signal = i > dof_count
+        where = located(path, lineno, column)
+        if is_signal and not text.strip(BLANKS):
+            values.append(math.nan)
+            continue
+        v = parse_number(text)
+        if v is None:
+            raise InputError(f"{where}: column '{header[i]}': '{text.strip(BLANKS)}' is not a "
+                             "number")
+        if not math.isfinite(v) and not (is_signal and math.isnan(v)):
+            hint = " (write an invalid sample as nan or leave it empty)" if is_signal else ""
+            raise InputError(f"{where}: column '{header[i]}': expected a finite number, found "
+                             f"'{text.strip(BLANKS)}'{hint}")
+        values.append(v)
+    return values
+
+
+KIND = "trace"  # the subcommand, for messages (set by main)
+
+
+def warn(message):
+    print(f"mpos plot {KIND}: warning: {message}", file=sys.stderr)
 
 
 def move_directions(values):
@@ -285,6 +530,7 @@ def plot_trace(args):
 FIXED_COLUMNS = (["ipoc", "t_ns", "packet_received_ns", "answer_sent_ns", "state", "fault",
                   "model_variant", "signals"] +
                  [p + d for p in ("dr_", "sent_", "offset_") for d in DOFS])
+FAULT_COLUMNS = ["daemon", "t_ns", "ipoc", "code", "detail", "text"]
 ACTUATION = {
     "dr": ("dr_", "Δr = Jᵀ·Δs"),
     "sent": ("sent_", "correction sent"),
@@ -292,39 +538,111 @@ ACTUATION = {
 }
 
 
+def data_lines(path):
+    """The lines of a CSV of `mpos record` that are not '#' comments or blank, as (number,
+    line); a `# end: N rows` trailer, where there is one, must count the rows above it."""
+    out = []
+    for lineno, line in read_lines(path):
+        if line.startswith("#"):
+            if END_LINE.match(line):
+                check_end_line(path, lineno, line, max(len(out) - 1, 0))
+            continue
+        if line.strip(BLANKS):
+            out.append((lineno, line))
+    return out
+
+
 def read_cycles(path):
-    with open(path, newline="", encoding="utf-8") as f:
-        reader = csv.reader(f)
-        try:
-            header = next(reader)
-        except StopIteration:
-            raise InputError(f"{path}: empty file") from None
-        if header[:len(FIXED_COLUMNS)] != FIXED_COLUMNS:
-            raise InputError(f"{path}:1: not a cycles CSV of `mpos record`")
-        columns = {name: [] for name in header}
-        for fields in reader:
-            if not fields:
-                continue
-            where = f"{path}:{reader.line_num}"
-            if len(fields) != len(header):
-                raise InputError(f"{where}: {len(fields)} fields, the header has {len(header)}")
-            for name, text in zip(header, fields):
-                columns[name].append(text)
-    rows = len(columns["ipoc"])
+    """A cycles CSV of `mpos record` (telemetry/record_csv.hpp): the fixed columns, then ds_ and
+    state_ columns per signal, one row per cycle, each as wide as the header."""
+    lines = data_lines(path)
+    if not lines:
+        raise InputError(f"{path}: empty file, expected the cycles CSV header of `mpos record`")
+    head_line, text = lines[0]
+    fields = split_fields(text, path, head_line)
+    header = [name for name, _ in fields]
+    for i, want in enumerate(FIXED_COLUMNS):
+        if i >= len(header) or header[i] != want:
+            column = fields[i][1] if i < len(header) else len(text) + 1
+            found = f"'{header[i]}'" if i < len(header) else "the end of the line"
+            raise InputError(f"{located(path, head_line, column)}: expected column '{want}' of a "
+                             f"cycles CSV (mpos record), found {found}")
+    signal_fields = fields[len(FIXED_COLUMNS):]
+    half = len(signal_fields) // 2
+    for i, (name, column) in enumerate(signal_fields):
+        is_ds = i < half
+        if is_ds:
+            ok = len(signal_fields) % 2 == 0 and name.startswith("ds_")
+        else:
+            ok = name.startswith("state_") and name[6:] == signal_fields[i - half][0][3:]
+        if not ok:
+            want = "a ds_<signal> column" if is_ds else "the state_<signal> column of each ds_"
+            raise InputError(f"{located(path, head_line, column)}: expected {want}, found "
+                             f"'{name}'")
+    columns = {name: [] for name in header}
+    for lineno, line in lines[1:]:
+        row = split_fields(line, path, lineno)
+        if len(row) != len(header):
+            raise InputError(f"{located(path, lineno)}: {len(row)} fields, the header has "
+                             f"{len(header)}")
+        for name, (value, column) in zip(header, row):
+            columns[name].append((value, located(path, lineno, column)))
+    rows = len(lines) - 1
     if rows == 0:
-        raise InputError(f"{path}: no cycles: nothing to plot")
-    signals = [n[3:] for n in header[len(FIXED_COLUMNS):] if n.startswith("ds_")]
+        raise InputError(f"{path}: no cycles (only the header): nothing to plot")
+    signals = [name[3:] for name, _ in signal_fields[:half]]
     return header, columns, rows, signals
 
 
+INTEGER = re.compile(r"\+?[0-9]+|-[0-9]+")
+
+
+def integers(column, name):
+    """Decimal integers, by the same rule as numbers (blanks and one '+' allowed)."""
+    out = []
+    for text, where in column:
+        t = text.strip(BLANKS)
+        if not INTEGER.fullmatch(t):
+            raise InputError(f"{where}: column '{name}': '{t}' is not an integer")
+        out.append(int(t))
+    return out
+
+
+def reals(column, name):
+    return [number(text, f"{where}: column '{name}'") for text, where in column]
+
+
 def read_fault_times(path):
+    """The fault events CSV of `mpos record --faults`: its header, then t_ns (an integer), code
+    and text of each event. Read with Python's csv module: a fault's text may hold a quoted line
+    break."""
+    try:
+        f = open(path, newline="", encoding="utf-8")
+    except OSError as e:
+        raise InputError(f"{path}: cannot open: {e.strerror}") from None
     times = []
-    with open(path, newline="", encoding="utf-8") as f:
-        reader = csv.DictReader(f)
-        if reader.fieldnames is None or "t_ns" not in reader.fieldnames:
-            raise InputError(f"{path}:1: not a faults CSV of `mpos record --faults`")
-        for row in reader:
-            times.append((int(row["t_ns"]), row.get("code", ""), row.get("text", "")))
+    with f:
+        reader = csv.reader((line for line in f if not line.startswith("#")), strict=True)
+        try:
+            header = next(reader, None)
+            if header != FAULT_COLUMNS:
+                raise InputError(f"{located(path, 1, 1)}: expected the header "
+                                 f"'{','.join(FAULT_COLUMNS)}' of a faults CSV (mpos record "
+                                 "--faults)")
+            for fields in reader:
+                if not fields:
+                    continue
+                where = located(path, reader.line_num)
+                if len(fields) != len(FAULT_COLUMNS):
+                    raise InputError(f"{where}: {len(fields)} fields, the header has "
+                                     f"{len(FAULT_COLUMNS)}")
+                row = dict(zip(FAULT_COLUMNS, fields))
+                t_ns = integers([(row["t_ns"], where)], "t_ns")[0]
+                times.append((t_ns, row["code"], row["text"]))
+        except csv.Error as e:
+            raise InputError(f"{located(path, reader.line_num)}: {e}") from None
+        except UnicodeDecodeError:
+            raise InputError(f"{path}: not UTF-8 text") from None
     return times
 
 
@@ -357,17 +675,13 @@ def draw_markers(axes, markers, span):
 
 def plot_run(args):
     header, columns, rows, signals = read_cycles(args.input)
-    try:
-        t_ns = [int(x) for x in columns["t_ns"]]
-        states = [int(x) for x in columns["state"]]
-        faults = [int(x) for x in columns["fault"]]
-    except ValueError:
-        raise InputError(f"{args.input}: t_ns, state and fault must be integers") from None
+    t_ns = integers(columns["t_ns"], "t_ns")
+    states = integers(columns["state"], "state")
+    faults = integers(columns["fault"], "fault")
     t0 = t_ns[0]
     t = [(v - t0) * 1e-9 for v in t_ns]
     prefix, what = ACTUATION[args.actuation]
-    actuation = {d: [number(x, f"{args.input}: {prefix}{d}") for x in columns[prefix + d]]
-                 for d in DOFS}
+    actuation = {d: reals(columns[prefix + d], prefix + d) for d in DOFS}
     if args.dof:
         dofs = [d.strip() for d in args.dof.split(",") if d.strip()]
         unknown = [d for d in dofs if d not in DOFS]
@@ -379,10 +693,9 @@ def plot_run(args):
             dofs = ["X", "Y", "Z"]
     deviations = {}
     for name in signals:
-        ds = [number(x, f"{args.input}: ds_{name}") for x in columns["ds_" + name]]
-        state = columns.get("state_" + name, [])
-        deviations[name] = [v if i < len(state) and state[i].strip() == "0" else math.nan
-                            for i, v in enumerate(ds)]
+        ds = reals(columns["ds_" + name], "ds_" + name)
+        state = [text.strip(BLANKS) for text, _ in columns["state_" + name]]
+        deviations[name] = [v if state[i] == "0" else math.nan for i, v in enumerate(ds)]
     shown_signals = [n for n in signals if finite_count(deviations[n]) > 0]
     fault_events = read_fault_times(args.faults) if args.faults else []
 
@@ -484,6 +797,8 @@ def main():
             p.add_argument("--actuation", choices=sorted(ACTUATION), default="dr")
             p.add_argument("--faults")
     args = parser.parse_args()
+    global KIND
+    KIND = args.kind
     try:
         if args.kind == "trace":
             plot_trace(args)

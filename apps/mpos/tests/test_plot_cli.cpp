@@ -1,6 +1,7 @@
 // `mpos plot trace` and `mpos plot run`: the PNG is there and is a PNG of some size, and the
 // script was given all the data (its --meta sidecar counts the points of every series, which
-// is compared with counts made here from the input); malformed inputs exit 2 naming file:line.
+// is compared with counts made here from the input); malformed inputs exit 2 naming file:line
+// (the script reads its inputs itself); outputs appear whole or not at all.
 
 #include <gtest/gtest.h>
 
@@ -140,6 +141,37 @@ TEST(PlotTrace, BrokenTraceExits2NamingFileAndLine) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(broken.string() + ":9:"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
+// The script reads the trace by the trace format's rules: the end line's count, CSV quotes.
+TEST(PlotTrace, AnEndLineThatDisagreesOrBadQuotingExits2NamingLineAndColumn) {
+  const TempDir dir;
+  const std::string head =
+      "# mpos-trace v1\n# dof: X\n# signals: s1,s2\n# nominal_r: 0\n# nominal_s: 1,2\n"
+      "t,X,s1,s2\n0,0,1,2\n0.01,0.1,\"1.1\",2\n";
+  write_text(dir / "end.csv", head + "# end: 3 rows\n");
+  RunResult r = run_mpos(
+      {"plot", "trace", (dir / "end.csv").string(), "--out", (dir / "x.png").string()}, dir.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find((dir / "end.csv").string() +
+                       ":9:8: the end line says 3 rows, but the trace has 2 data rows"),
+            std::string::npos)
+      << r.err;
+  write_text(dir / "quote.csv", head + "0.02,0.2,1\"2,2\n");
+  r = run_mpos({"plot", "trace", (dir / "quote.csv").string(), "--out", (dir / "x.png").string()},
+               dir.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find((dir / "quote.csv").string() + ":9:11: a quote inside an unquoted field"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+  EXPECT_TRUE(hidden_files(dir.path()).empty());
+  // Quoted numbers are numbers: with a right end line the same trace plots.
+  write_text(dir / "ok.csv", head + "0.02,0.2,1.2,2\n# end: 3 rows\n");
+  r = run_mpos({"plot", "trace", (dir / "ok.csv").string(), "--out", (dir / "x.png").string()},
+               dir.path());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
 }
 
 TEST(PlotTrace, UnknownDofExits2) {
@@ -305,6 +337,49 @@ TEST(PlotRun, ShortRowExits2NamingTheLine) {
       {"plot", "run", (dir / "short.csv").string(), "--out", (dir / "x.png").string()}, dir.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find((dir / "short.csv").string() + ":4: "), std::string::npos) << r.err;
+}
+
+// '#' lines are comments, a `# end: N rows` trailer must count the rows; a value that is not a
+// number is named with its line and column.
+TEST(PlotRun, CommentsAndAnEndTrailerAreReadAndBadValuesNamed) {
+  const TempDir dir;
+  const RunFixture run;
+  run.write(dir / "cycles.csv", dir / "faults.csv");
+  const std::string text = read_text(dir / "cycles.csv");
+  write_text(dir / "commented.csv", "# recorded by a test\n" + text +
+                                        "# end: " + std::to_string(RunFixture::kRows) + " rows\n");
+  RunResult r = run_mpos({"plot", "run", (dir / "commented.csv").string(), "--out",
+                          (dir / "x.png").string(), "--meta", (dir / "x.json").string()},
+                         dir.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(read_text(dir / "x.json")).at("rows").get<std::uint64_t>(),
+            RunFixture::kRows);
+
+  write_text(dir / "miscounted.csv", text + "# end: 7 rows\n");
+  r = run_mpos(
+      {"plot", "run", (dir / "miscounted.csv").string(), "--out", (dir / "y.png").string()},
+      dir.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("the end line says 7 rows, but the file has 500 data rows"),
+            std::string::npos)
+      << r.err;
+
+  std::vector<std::string> lines = read_lines(dir / "cycles.csv");
+  const std::size_t dr_x = lines[5].find(',', lines[5].find(',', 0) + 1);  // after t_ns
+  lines[5].replace(0, dr_x, "70004,abc");
+  std::string bad;
+  for (const std::string& l : lines) {
+    bad += l + "\n";
+  }
+  write_text(dir / "bad.csv", bad);
+  r = run_mpos({"plot", "run", (dir / "bad.csv").string(), "--out", (dir / "y.png").string()},
+               dir.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find((dir / "bad.csv").string() + ":6:7: column 't_ns': 'abc' is not an integer"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "y.png"));
+  EXPECT_TRUE(hidden_files(dir.path()).empty());
 }
 
 TEST(PlotRun, AnOutputNamingAnInputExits2AndLeavesItAlone) {

@@ -1,80 +1,23 @@
-#include <algorithm>
-#include <array>
-#include <charconv>
 #include <cmath>
-#include <string_view>
-#include <system_error>
 
 #include "mpos/rsi/sensor_reply.hpp"
+#include "mpos/text/buffer_writer.hpp"
 
 namespace mpos::rsi {
 
 namespace {
 
-// The longest fixed-point double: sign, 309 integer digits, point, 6 decimals, with room.
-constexpr std::size_t kNumberScratch = 330;
-
-// Appends to a caller's buffer; once something does not fit, nothing more is written.
-class Writer {
- public:
-  Writer(char* buffer, std::size_t capacity) : buffer_(buffer), capacity_(capacity) {}
-
-  void put(std::string_view text) {
-    if (overflow_ || text.size() > capacity_ - size_) {
-      overflow_ = true;
-      return;
-    }
-    std::copy(text.begin(), text.end(), buffer_ + size_);
-    size_ += text.size();
-  }
-
-  void put_unsigned(std::uint64_t value) {
-    std::array<char, 24> digits{};
-    const char* end = std::to_chars(digits.data(), digits.data() + digits.size(), value).ptr;
-    put(std::string_view(digits.data(), static_cast<std::size_t>(end - digits.data())));
-  }
-
-  // Fixed with `decimals` digits; `trim` drops trailing zeros (and then the point).
-  void put_fixed(double value, int decimals, bool trim) {
-    std::array<char, kNumberScratch> digits{};
-    const auto [end, ec] = std::to_chars(digits.data(), digits.data() + digits.size(), value,
-                                         std::chars_format::fixed, decimals);
-    if (ec != std::errc()) {
-      overflow_ = true;
-      return;
-    }
-    std::string_view text(digits.data(), static_cast<std::size_t>(end - digits.data()));
-    if (trim && text.find('.') != std::string_view::npos) {
-      while (text.back() == '0') {
-        text.remove_suffix(1);
-      }
-      if (text.back() == '.') {
-        text.remove_suffix(1);
-      }
-    }
-    // "-0.0000" for a tiny negative value: the sign says nothing, so drop it.
-    if (text.front() == '-' && text.find_first_not_of("-0.") == std::string_view::npos) {
-      text.remove_prefix(1);
-    }
-    put(text);
-  }
-
-  std::size_t size() const { return overflow_ ? 0 : size_; }
-
- private:
-  char* buffer_;
-  std::size_t capacity_;
-  std::size_t size_ = 0;
-  bool overflow_ = false;
-};
+using text::BufferWriter;
+using text::TrailingZeros;
 
 // Corrections in 0.1 µm / 0.0001 deg: finer than any robot resolves.
 constexpr int kCorrectionDecimals = 4;
 constexpr int kTagDecimals = 6;
 
-void put_tag_value(Writer& out, double value) {
+void put_tag_value(BufferWriter& out, double value) {
   const bool integral = std::trunc(value) == value;
-  out.put_fixed(value, integral ? 0 : kTagDecimals, !integral);
+  out.put_fixed(value, integral ? 0 : kTagDecimals,
+                integral ? TrailingZeros::keep : TrailingZeros::trim);
 }
 
 bool all_finite(const SensorReply& reply, std::size_t tag_count) {
@@ -99,7 +42,7 @@ std::size_t format_sensor_reply(const SensorReply& reply, const ReplyLayout& lay
   if (buffer == nullptr || !all_finite(reply, tags.size())) {
     return 0;
   }
-  Writer out(buffer, capacity);
+  BufferWriter out(buffer, capacity);
   out.put("<Sen Type=\"");
   out.put(layout.sensor_type());
   out.put("\"><");
@@ -109,7 +52,7 @@ std::size_t format_sensor_reply(const SensorReply& reply, const ReplyLayout& lay
     out.put(" ");
     out.put(names[i]);
     out.put("=\"");
-    out.put_fixed(reply.correction[i], kCorrectionDecimals, false);
+    out.put_fixed(reply.correction[i], kCorrectionDecimals);
     out.put("\"");
   }
   out.put("/>");
@@ -136,7 +79,7 @@ std::size_t format_sensor_reply(const SensorReply& reply, const ReplyLayout& lay
     out.put("/>");
   }
   out.put("<IPOC>");
-  out.put_unsigned(reply.ipoc);
+  out.put_integer(reply.ipoc);
   out.put("</IPOC></Sen>");
   return out.size();
 }

@@ -12,9 +12,10 @@
 //
 // Fault file: daemon, t_ns, ipoc, code, detail, text.
 //
-// Numbers are written in the shortest form that reads back to the same double (std::to_chars),
-// so a file read back gives the exact values; nan and inf are written as nan, inf, -inf.
-// Fields are quoted (RFC 4180) only when they hold a comma, a quote or a line break.
+// The lines are made by mpos's one CSV writer (training/csv.hpp): numbers in the shortest form
+// that reads back to the same double, so a file read back gives the exact values; nan and inf
+// are written as nan, inf, -inf. Fields are quoted (RFC 4180) only when they hold a comma, a
+// quote or a line break.
 
 #include <cstddef>
 #include <cstdint>

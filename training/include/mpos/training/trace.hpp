@@ -16,8 +16,10 @@
 // empty. The last line, `# end: N rows` (N the number of data rows), tells a complete file from
 // a cut one: one whose N disagrees is rejected, nothing may follow it but its newline, and a
 // file without it (older or hand-made) is read with a warning that it may be cut. The format is
-// plain CSV with '#' comments, so pandas.read_csv (comment='#'), numpy.genfromtxt (of the lines
-// that are not '#' comments: README) and spreadsheets read it as they are.
+// plain CSV with '#' comments, read and written by mpos's one CSV reader and writer (csv.hpp:
+// RFC 4180 quotes, numbers in their shortest exact form), so pandas.read_csv (comment='#'),
+// numpy.genfromtxt (of the lines that are not '#' comments: the README's line, tested by
+// tests/cli/test_readme_numpy.py) and spreadsheets read it as they are.
 
 #include <Eigen/Core>
 #include <filesystem>

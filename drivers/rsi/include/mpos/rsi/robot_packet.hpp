@@ -18,11 +18,11 @@
 //   references limited to &lt; &gt; &amp; &apos; &quot; and &#…;, no control characters,
 //   names [A-Za-z_:][A-Za-z0-9_.:-]* (ASCII only), whitespace between attributes, no DOCTYPE,
 //   nothing but whitespace, comments and processing instructions after the root.
-// - Numbers mpos reads: std::from_chars (locale-free) over the whole value after trimming
-//   whitespace; a leading '+' is also accepted. Reals are decimal with an optional exponent
-//   (no hex); "nan", "inf" and values beyond double's range give non_finite. Values are taken
-//   literally: a character reference or comment inside one makes it not_numeric, and a text
-//   value must be a single run of text with no child elements.
+// - Numbers mpos reads: mpos's one parser (mpos/text/number_text.hpp: std::from_chars,
+//   locale-free) over the whole value after trimming whitespace; a leading '+' is also accepted.
+//   Reals are decimal with an optional exponent (no hex); "nan", "inf" and values beyond double's
+//   range give non_finite. Values are taken literally: a character reference or comment inside one
+//   makes it not_numeric, and a text value must be a single run of text with no child elements.
 // - At most kMaxPacketBytes bytes, kMaxDepth levels and kMaxAttributesPerElement attributes per
 //   element.
 // When several problems are present, a structural one (truncated, malformed, too_deep,

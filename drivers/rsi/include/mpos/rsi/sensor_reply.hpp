@@ -6,7 +6,8 @@
 // integers when integral, otherwise fixed with up to 6 decimals (trailing zeros dropped); a
 // value that rounds to zero is written without a sign. Attributes of one group share one
 // element; elements come in the order of their first tag in the layout, IPOC last. Numbers go
-// through std::to_chars, so the locale does not matter.
+// through mpos's one formatter (mpos/text/number_text.hpp, std::to_chars), so the locale does
+// not matter.
 
 #include <array>
 #include <cstddef>
