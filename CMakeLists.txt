@@ -98,7 +98,7 @@ if(MPOS_BUILD_BENCHMARKS)
 endif()
 
 add_subdirectory(hal)
-add_subdirectory(text)
+add_subdirectory(hal/text)
 add_subdirectory(rt)
 add_subdirectory(rt/stages)
 add_subdirectory(training)
