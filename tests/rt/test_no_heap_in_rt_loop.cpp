@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <string_view>
@@ -184,12 +185,44 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   bool tracking = false;
   std::uint64_t tracking_from = kMaxCycles;
   rt::TrainingSample row;
+  // A loaded machine can stall this robot long enough for mposd to fault the motion (its
+  // silence or period checks do their job). The heap is what this test is about: the motion is
+  // asked for again, a few times at most, and every such fault is printed.
+  constexpr int kMaxRestarts = 5;
+  int restarts = 0;
+  bool restart_pending = false;  // asked again; compute has not stepped on it yet
+  const std::int64_t loop_start_ns = monotonic_ns();
   for (std::uint64_t ipoc = 1;
        ipoc <= kMaxCycles && (ipoc <= kCycles || ipoc <= tracking_from + kTrackingCycles); ++ipoc) {
+    const rt::CorrectionCommand now = pipeline.last_command();
+    restart_pending = restart_pending && now.fault != rt::FaultCode::kNone;
+    if (now.fault != rt::FaultCode::kNone && !restart_pending) {
+      ASSERT_LT(restarts, kMaxRestarts) << "mposd faulted the motion " << restarts + 1
+                                        << " times, last " << rt::to_string(now.fault);
+      std::printf("restart %d at IPOC %llu after the fault %s (%d)\n", ++restarts,
+                  static_cast<unsigned long long>(ipoc), rt::to_string(now.fault),
+                  static_cast<int>(now.fault_detail));
+      if (now.trainings_done == 1) {
+        ASSERT_TRUE(pipeline.request(rt::LoopRequest::kTrack));
+        tracking = true;
+        tracking_from = ipoc;
+      } else {
+        while (pipeline.pop_training_sample(row)) {
+        }
+        training_rows = 0;  // the aborted training's rows do not count
+        ASSERT_TRUE(pipeline.request(train));
+      }
+      restart_pending = true;
+    }
+    // The training motion takes 2 s of packets: a minute means it is stuck, said with its state.
+    ASSERT_TRUE(tracking || monotonic_ns() - loop_start_ns < 60'000'000'000)
+        << "the training never finished: state " << rt::to_string(now.state) << ", fault "
+        << rt::to_string(now.fault) << ", trainings done " << now.trainings_done << ", ipoc "
+        << ipoc << ", answered " << answered << ", missed " << missed;
     // Tracking starts once the training motion is over (the compute thread steps once per
     // wake-up, and several packets may share one when they come this fast).
-    if (!tracking && pipeline.last_command().trainings_done == 1) {
-      EXPECT_EQ(pipeline.last_command().state, rt::LoopState::kIdle);
+    if (!tracking && now.trainings_done == 1) {
+      EXPECT_EQ(now.state, rt::LoopState::kIdle);
       ASSERT_TRUE(pipeline.request(rt::LoopRequest::kTrack));
       tracking = true;
       tracking_from = ipoc;
