@@ -4,8 +4,8 @@
 
 #include <cstdint>
 
-#include "mpos/rt/triple_buffer.hpp"
 #include "mpos/rt/spsc_ring.hpp"
+#include "mpos/rt/triple_buffer.hpp"
 
 namespace mpos::rt {
 

@@ -21,12 +21,14 @@ std::string_view number_body(std::string_view text) {
   return text;
 }
 
-template <typename Integer>
-NumberStatus parse_whole_integer(std::string_view text, Integer& out) {
+// The whole of `text` (after number_body) as one T, by std::from_chars(…, format...): a decimal
+// integer, or a double in fixed or scientific form.
+template <typename T, typename... Format>
+NumberStatus parse_whole(std::string_view text, T& out, Format... format) {
   text = number_body(text);
-  Integer value = 0;
+  T value{};
   const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value, 10);
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value, format...);
   if (ptr != end || text.empty()) {
     return NumberStatus::not_numeric;
   }
@@ -75,29 +77,15 @@ std::string_view trim_blanks(std::string_view text) noexcept {
 }
 
 NumberStatus parse_real(std::string_view text, double& out) noexcept {
-  text = number_body(text);
-  double value = 0.0;
-  const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value, std::chars_format::general);
-  if (ptr != end || text.empty()) {
-    return NumberStatus::not_numeric;
-  }
-  if (ec == std::errc::result_out_of_range) {
-    return NumberStatus::out_of_range;
-  }
-  if (ec != std::errc()) {
-    return NumberStatus::not_numeric;
-  }
-  out = value;
-  return NumberStatus::ok;
+  return parse_whole(text, out, std::chars_format::general);
 }
 
 NumberStatus parse_integer(std::string_view text, std::int64_t& out) noexcept {
-  return parse_whole_integer(text, out);
+  return parse_whole(text, out, 10);
 }
 
 NumberStatus parse_integer(std::string_view text, std::uint64_t& out) noexcept {
-  return parse_whole_integer(text, out);
+  return parse_whole(text, out, 10);
 }
 
 std::size_t format_shortest(double value, char* out, std::size_t capacity) noexcept {
