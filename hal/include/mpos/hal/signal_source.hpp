@@ -1,12 +1,14 @@
 #pragma once
 // A source of signal values (paper 4.1: a signal is a number, whatever produced it). The
 // acquisition stage polls every source each cycle; a source writes the channels it owns.
-// Drivers implement this: RSI tags, the UDP signal stream, trace replay; later CAN, camera, GPIO.
+// Drivers implement this: RSI tags, the UDP signal stream, trace replay, CAN, camera. The
+// lifecycle (start, service, stop, health) is DeviceLifecycle's.
 
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
+#include "mpos/hal/device_lifecycle.hpp"
 #include "mpos/hal/signal_frame.hpp"
 
 namespace mpos {
@@ -33,18 +35,12 @@ struct SignalSlot {
   std::size_t frame_index;  // position in SignalFrame
 };
 
-class SignalSource {
+class SignalSource : public DeviceLifecycle {
  public:
-  SignalSource() = default;
-  SignalSource(const SignalSource&) = delete;
-  SignalSource& operator=(const SignalSource&) = delete;
-  virtual ~SignalSource() = default;
-
-  virtual std::string_view kind() const noexcept = 0;
-
   // RT: bring each of this source's channels in `frame` up to date (value, sample time and
   // state: kValid, kNoData or kSourceError; the acquisition stage adds timeout, range and
-  // plausibility checks). Must not allocate, lock or block.
+  // plausibility checks). Must not allocate, lock or block. A source whose device is lost sets
+  // its channels kSourceError and leaves the handle to service() (DeviceLink).
   virtual void poll(std::int64_t now_ns, SignalFrame& frame) noexcept = 0;
 
   // Any thread: the source's counts so far (written by poll, so a source keeps them atomic).
