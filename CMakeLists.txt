@@ -97,6 +97,15 @@ if(MPOS_BUILD_BENCHMARKS)
   pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 endif()
 
+# Tests that count heap calls on a thread (no-heap proofs) link this; it interposes malloc, so
+# it does not exist under the sanitizers, which bring their own allocator.
+set(MPOS_HEAP_COUNTING OFF)
+if(MPOS_BUILD_TESTS AND NOT MPOS_SANITIZE AND NOT MPOS_TSAN)
+  set(MPOS_HEAP_COUNTING ON)
+  add_library(mpos_test_heap_counter OBJECT tests/support/heap_counter.cpp)
+  target_include_directories(mpos_test_heap_counter PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
+endif()
+
 add_subdirectory(hal)
 add_subdirectory(hal/text)
 add_subdirectory(rt)

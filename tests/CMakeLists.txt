@@ -14,9 +14,9 @@ mpos_add_process_test(NAME example_traces_are_reproducible
           $<TARGET_FILE:mpos-tracegen> ${PROJECT_SOURCE_DIR})
 
 # Counts heap calls on the RT threads; it replaces malloc, so not under the sanitizers.
-if(NOT MPOS_SANITIZE AND NOT MPOS_TSAN)
+if(MPOS_HEAP_COUNTING)
   mpos_add_gtest(rt_no_heap_tests rt/test_no_heap_in_rt_loop.cpp
-                 LIBS mpos_rt_stages mpos_rsi_link mpos_replay mpos_training)
+                 LIBS mpos_rt_stages mpos_rsi_link mpos_replay mpos_training mpos_test_heap_counter)
 endif()
 
 # Every end-to-end test leases its loopback ports and DDS domain at run time

@@ -1,6 +1,6 @@
 # UDP sockets for the RT links (RSI, the signal stream): bound at start, non-allocating after.
 # The Unix control server of mposd and mpos-cellsim (non-RT: driven from their main loops).
-add_library(mpos_net src/udp_socket.cpp src/control_server.cpp)
+add_library(mpos_net src/udp_socket.cpp src/control_server.cpp src/kernel_stamp.cpp)
 target_include_directories(mpos_net PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mpos_net PRIVATE mpos_warnings)
 

@@ -18,76 +18,7 @@
 #include "mpos/rt/loop_hooks.hpp"
 #include "mpos/rt/pipeline.hpp"
 #include "mpos/training/solver.hpp"
-
-// ---- allocation counting -------------------------------------------------------------------
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-}
-
-namespace {
-thread_local bool t_counting = false;
-std::atomic<std::uint64_t> g_rt_heap_calls{0};
-std::atomic<int> g_rt_threads_counting{0};
-
-// Set MPOS_ABORT_ON_RT_HEAP=1 to stop at the first such call (then `bt` in gdb shows where).
-void count() {
-  if (t_counting) {
-    g_rt_heap_calls.fetch_add(1, std::memory_order_relaxed);
-    if (std::getenv("MPOS_ABORT_ON_RT_HEAP") != nullptr) {
-      std::abort();
-    }
-  }
-}
-
-void start_counting(const char* /*thread*/) {
-  t_counting = true;
-  g_rt_threads_counting.fetch_add(1);
-}
-
-void stop_counting(const char* /*thread*/) { t_counting = false; }
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  count();
-  return __libc_realloc(p, size);
-}
-void free(void* p) {
-  if (p != nullptr) {
-    count();
-  }
-  __libc_free(p);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  count();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) {
-    return 12;  // ENOMEM
-  }
-  *out = p;
-  return 0;
-}
-}
+#include "heap_counter.hpp"
 
 namespace mpos {
 namespace {
@@ -95,14 +26,14 @@ namespace {
 TEST(NoHeapInRtLoop, CountingWorks) {
   // The counter must see an allocation on a counting thread, or a 0 below would prove nothing.
   std::thread t([] {
-    start_counting("probe");
+    test::start_heap_counting("probe");
     void* p = std::malloc(64);
     std::free(p);
-    t_counting = false;
+    test::stop_heap_counting("probe");
   });
   t.join();
-  EXPECT_EQ(g_rt_heap_calls.exchange(0), 2U);
-  g_rt_threads_counting.store(0);
+  EXPECT_EQ(test::heap_calls(), 2U);
+  test::reset_heap_counter();
 }
 
 TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
@@ -164,7 +95,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   train.plan.cycle_s = 0.004;
   ASSERT_TRUE(pipeline.request(train));
 
-  rt::set_loop_hooks(&start_counting, &stop_counting);
+  rt::set_loop_hooks(&test::start_heap_counting, &test::stop_heap_counting);
   pipeline.start();
 
   // The robot: a packet every millisecond, its answer awaited until the next is due, and
@@ -268,7 +199,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   pipeline.stop();
   rt::set_loop_hooks(nullptr, nullptr);
 
-  EXPECT_EQ(g_rt_threads_counting.load(), 3);
+  EXPECT_EQ(test::heap_counting_threads(), 3);
   EXPECT_EQ(while_tracking.trainings_done, 1U);
   EXPECT_EQ(training_rows, 20U + 500U + 25U);  // nominal, 2 s moving at 4 ms, at rest
   EXPECT_GE(answered, 10'000U);
@@ -280,7 +211,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   EXPECT_NE(while_tracking.offset, PoseVector::Zero());
   EXPECT_EQ(pipeline.last_command().fault, rt::FaultCode::kRobotLost);  // silence: safe stop
   EXPECT_EQ(pipeline.link_counters().silences.load(), 1U);
-  EXPECT_EQ(g_rt_heap_calls.load(), 0U) << "heap calls on RT threads after start-up";
+  EXPECT_EQ(test::heap_calls(), 0U) << "heap calls on RT threads after start-up";
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "mpos/net/udp_socket.hpp"
 
+#include "mpos/net/kernel_stamp.hpp"
+
 #include <arpa/inet.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -13,33 +15,6 @@
 #include <stdexcept>
 
 namespace mpos::net {
-
-namespace {
-
-std::int64_t clock_ns(clockid_t clock) noexcept {
-  timespec ts{};
-  clock_gettime(clock, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-// The kernel's arrival stamp (CLOCK_REALTIME) moved onto CLOCK_MONOTONIC; the time of the read
-// when there is none.
-std::int64_t arrival_monotonic_ns(msghdr& msg) noexcept {
-  const std::int64_t now = clock_ns(CLOCK_MONOTONIC);
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-      timespec stamp{};
-      std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
-      const std::int64_t age =
-          clock_ns(CLOCK_REALTIME) -
-          (static_cast<std::int64_t>(stamp.tv_sec) * 1'000'000'000 + stamp.tv_nsec);
-      return age >= 0 ? now - age : now;  // a clock step backwards: no better time than now
-    }
-  }
-  return now;
-}
-
-}  // namespace
 
 std::string Endpoint::to_string() const {
   char text[INET_ADDRSTRLEN] = {};
@@ -115,7 +90,7 @@ RecvStatus UdpSocket::receive(char* buffer, std::size_t capacity, std::size_t& s
                                                                        : RecvStatus::kError;
   }
   if (arrival_ns != nullptr) {
-    *arrival_ns = arrival_monotonic_ns(msg);
+    *arrival_ns = kernel_stamp_monotonic_ns(msg);
   }
   size = std::min(static_cast<std::size_t>(n), capacity);
   return static_cast<std::size_t>(n) > capacity ? RecvStatus::kTruncated : RecvStatus::kData;

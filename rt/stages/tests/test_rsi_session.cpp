@@ -153,5 +153,22 @@ TEST(PacketPeriod, ARobotThreeTimesFasterIsAMismatchAfterAWindowAndRightAgainAft
   EXPECT_FALSE(lossy.mismatch());
 }
 
+TEST(PacketPeriod, PacingIsNeverLongerThanTheCycleWhenPacketsArriveSlower) {
+  PacketPeriod p(12'000'000);
+  std::int64_t t = 0;
+  for (int i = 0; i < 40; ++i) {
+    p.add(t += 24'000'000, 1);  // every packet held back further: twice the cycle apart
+  }
+  ASSERT_TRUE(p.ready());
+  EXPECT_EQ(p.period_ns(), 24'000'000);
+  EXPECT_EQ(p.pacing_ns(), 12'000'000);
+  PacketPeriod fast(12'000'000);
+  t = 0;
+  for (int i = 0; i < 40; ++i) {
+    fast.add(t += 4'000'000, 1);
+  }
+  EXPECT_EQ(fast.pacing_ns(), 3'600'000);
+}
+
 }  // namespace
 }  // namespace mpos::rt

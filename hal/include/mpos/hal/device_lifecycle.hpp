@@ -46,6 +46,8 @@ class DeviceLifecycle {
 
   // What kind of driver this is ("rsi", "udp", "can", "camera", "gpio"), as status shows it.
   virtual std::string_view kind() const noexcept = 0;
+  // Which device ("can0", "/dev/video0", "gpiochip0"); "" for a source with none of its own.
+  virtual std::string_view device() const noexcept { return ""; }
 
   virtual void start() {}
   virtual void stop() noexcept {}

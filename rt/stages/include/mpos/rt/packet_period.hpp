@@ -10,9 +10,12 @@
 // of three; the median on a loaded development VM is within 1 %), and right again after as many
 // within.
 // What corrections are paced by: the configured cycle while the period agrees with it (a
-// controller's cycle is exact; the median only carries timing noise), else 90 % of the median,
-// so a robot faster than configured is never driven faster than the limits, even before the
-// mismatch is declared.
+// controller's cycle is exact; the median only carries timing noise), else 90 % of the median
+// when that is shorter, so a robot faster than configured is never driven faster than the
+// limits, even before the mismatch is declared. Never longer than the cycle: packets that
+// arrive slower (held back, lost on the way) do not make the robot apply answers slower, and
+// pacing by their spacing let one answer carry two cycles' worth of motion (seen in the hostile
+// e2e: 0.215 mm in one 12 ms answer against 10 mm/s).
 
 #include <array>
 #include <cstddef>
@@ -36,7 +39,8 @@ class PacketPeriod {
   bool mismatch() const noexcept { return mismatch_; }
   // The period a correction per packet is judged over (see above).
   std::int64_t pacing_ns() const noexcept {
-    return ready() && off(period_ns_) ? period_ns_ * 9 / 10 : cycle_ns_;
+    const std::int64_t faster = period_ns_ * 9 / 10;
+    return ready() && off(period_ns_) && faster < cycle_ns_ ? faster : cycle_ns_;
   }
 
  private:

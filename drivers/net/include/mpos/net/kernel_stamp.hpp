@@ -1,0 +1,19 @@
+#pragma once
+// The kernel's receive stamp of a message (SO_TIMESTAMPNS, on CLOCK_REALTIME) moved onto
+// CLOCK_MONOTONIC, the clock every sample time in mpos is on. Shared by the UDP sockets and the
+// CAN sockets: both ask for SO_TIMESTAMPNS and read it from the control messages.
+
+#include <sys/socket.h>
+
+#include <cstdint>
+
+namespace mpos::net {
+
+// The stamp carried by `msg`, on CLOCK_MONOTONIC; the time of the call when it carries none (or
+// the wall clock stepped back past it). Never allocates.
+std::int64_t kernel_stamp_monotonic_ns(msghdr& msg) noexcept;
+
+// Both clocks now; `realtime_ns − monotonic_ns` maps one onto the other.
+std::int64_t clock_ns(clockid_t clock) noexcept;
+
+}  // namespace mpos::net
