@@ -13,6 +13,8 @@ add_library(mposd_core STATIC
   daemon_telemetry.cpp
   status_json.cpp
   daemon_config.cpp
+  can_signal_config.cpp
+  signal_sources.cpp
   fault_text.cpp
   log_throttle.cpp
   telemetry_bridge.cpp
@@ -20,7 +22,7 @@ add_library(mposd_core STATIC
   yaml_reader.cpp)
 target_include_directories(mposd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mposd_core
-  PUBLIC mpos_control mpos_training mpos_hal mpos_rt mpos_rt_stages mpos_rsi_link mpos_udp mpos_replay yaml-cpp
+  PUBLIC mpos_control mpos_training mpos_hal mpos_rt mpos_rt_stages mpos_rsi_link mpos_udp mpos_replay mpos_socketcan yaml-cpp
          nlohmann_json::nlohmann_json mpos_telemetry
   PRIVATE mpos_warnings)
 

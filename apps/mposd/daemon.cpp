@@ -96,19 +96,12 @@ Daemon::Daemon(config::DaemonConfig cfg)
 
   // Signals: judged by the acquisition stage, delivered by their sources.
   std::array<rt::SignalLimits, kMaxSignals> limits{};
-  std::vector<udp::ChannelMap> udp_channels;
-  std::vector<replay::ReplayChannel> replay_channels;
   for (std::size_t i = 0; i < cfg_.signals.size(); ++i) {
     const config::SignalConfig& s = cfg_.signals[i];
     limits[i].min = s.min;
     limits[i].max = s.max;
     limits[i].timeout_ns = static_cast<std::int64_t>(s.timeout_ms * 1e6);
     limits[i].max_jump = s.max_jump;
-    if (s.source == config::SourceKind::kUdpStream) {
-      udp_channels.push_back({static_cast<std::size_t>(s.channel), i});
-    } else if (s.source == config::SourceKind::kReplay) {
-      replay_channels.push_back({s.column, i});
-    }
   }
   acquisition_.configure(static_cast<std::uint32_t>(cfg_.signals.size()), limits);
 
@@ -160,25 +153,8 @@ Daemon::Daemon(config::DaemonConfig cfg)
   if (any_rsi) {
     acquisition_.add_source(rsi_tags_.get());
   }
-  if (!udp_channels.empty()) {
-    std::vector<net::Endpoint> senders;
-    for (const config::UdpSender& s : cfg_.udp_stream.senders) {
-      senders.push_back(net::make_endpoint(s.address, s.port));
-    }
-    udp_ = std::make_unique<udp::UdpSignalSource>(
-        net::make_endpoint(cfg_.udp_stream.listen_address, cfg_.udp_stream.port), udp_channels,
-        senders);
-    acquisition_.add_source(udp_.get());
-  }
-  if (!replay_channels.empty()) {
-    Trace replayed = read_trace(cfg_.replay.trace);
-    for (const std::string& w : replayed.warnings) {
-      std::cerr << "mposd: warning: replay trace: " << w << "\n";
-    }
-    replay_ = std::make_unique<replay::TraceReplaySource>(std::move(replayed), replay_channels,
-                                                          cfg_.replay.loop);
-    acquisition_.add_source(replay_.get());
-  }
+  sources_ = std::make_unique<SignalSources>(cfg_, acquisition_);
+  sources_->start();  // a missing device stops start-up here, named with its config line
   if (!cfg_.model.empty()) {
     load_model(cfg_.model);
   } else {
@@ -367,6 +343,7 @@ int Daemon::run(const std::atomic<bool>& stop) {
     log_events();
     poll_training();
     poll_signal_mask();
+    sources_->service(monotonic_ns());
     publish_telemetry();
   }
   // The robot gets zero corrections (relative) or the held offset (absolute) until it stops.
@@ -381,8 +358,9 @@ int Daemon::run(const std::atomic<bool>& stop) {
   std::cerr << "mposd: stopped after " << c.answers.load() << " answers (" << c.late.load()
             << " late, " << c.lost.load() << " lost, " << c.malformed.load() << " malformed, "
             << c.foreign.load() << " foreign)\n";
-  if (udp_) {
-    const udp::StreamCounters& u = udp_->counters();
+  sources_->stop();
+  if (const udp::UdpSignalSource* udp = sources_->udp()) {
+    const udp::StreamCounters& u = udp->counters();
     std::cerr << "mposd: UDP stream: " << u.datagrams.load() << " datagrams (" << u.lost.load()
               << " lost, " << u.stale.load() << " stale, " << u.malformed.load() << " malformed, "
               << u.foreign.load() << " foreign)\n";

@@ -15,10 +15,9 @@
 #include "daemon_config.hpp"
 #include "fault_text.hpp"
 #include "log_throttle.hpp"
-#include "mpos/replay/trace_replay_source.hpp"
 #include "mpos/rsi/udp_rsi_link.hpp"
 #include "mpos/rt/pipeline.hpp"
-#include "mpos/udp/udp_signal_source.hpp"
+#include "signal_sources.hpp"
 #include "telemetry_bridge.hpp"
 #include "training_session.hpp"
 
@@ -66,11 +65,10 @@ class Daemon {
   config::DaemonConfig cfg_;
   rt::RtReport process_report_;
   std::unique_ptr<rsi::UdpRsiLink> link_;
-  std::unique_ptr<udp::UdpSignalSource> udp_;
-  std::unique_ptr<replay::TraceReplaySource> replay_;
   rt::AcquisitionStage acquisition_;
   std::unique_ptr<rt::Pipeline> pipeline_;
   std::unique_ptr<rt::RsiTagSource> rsi_tags_;
+  std::unique_ptr<SignalSources> sources_;
   std::unique_ptr<ControlSocket> control_;
   std::string model_path_;
   std::uint64_t model_version_ = 0;

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "active_model_builder.hpp"
+#include "can_signal_config.hpp"
 #include "control_socket.hpp"
 #include "mpos/hal/robot_link.hpp"
 #include "mpos/hal/signal_frame.hpp"
@@ -242,7 +243,10 @@ MapReader signal_reader(const YAML::Node& node, const std::string& file, std::st
   return {node,
           file,
           std::move(path),
-          {"name", "source", "tag", "channel", "column", "min", "max", "timeout_ms", "max_jump"}};
+          {"name", "source", "tag", "channel", "column", "min", "max", "timeout_ms", "max_jump",
+           // source: can (can_signal_config.hpp)
+           "interface", "id", "extended", "fd", "byte", "bytes", "byte_order", "signed", "scale",
+           "offset", "unit", "request"}};
 }
 
 void read_signals(const MapReader& top, DaemonConfig& cfg) {
@@ -272,12 +276,17 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
                              r.where(first->second) + ")");
     }
     if (!r.has("source")) {
-      r.fail_key("source", "missing (required: rsi, udp or replay)");
+      r.fail_key("source", "missing (required: rsi, udp, replay or can)");
     }
-    const std::size_t kind = r.choice("source", {"rsi", "udp", "replay"}, 0);
-    s.source = kind == 0   ? SourceKind::kRsiTag
-               : kind == 1 ? SourceKind::kUdpStream
-                           : SourceKind::kReplay;
+    static constexpr std::array<SourceKind, 4> kKinds = {
+        SourceKind::kRsiTag, SourceKind::kUdpStream, SourceKind::kReplay, SourceKind::kCan};
+    s.source = kKinds[r.choice("source", {"rsi", "udp", "replay", "can"}, 0)];
+    s.where = r.where(list[i]) + ": " + path + " '" + s.name + "'";
+    if (s.source == SourceKind::kCan) {
+      read_can_signal(r, s.can);
+    } else {
+      refuse_can_keys(r);
+    }
     if (s.source == SourceKind::kRsiTag) {
       r.required("tag", s.tag);
       const auto& tags = cfg.robot.input_tags;

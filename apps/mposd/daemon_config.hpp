@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mpos/hal/dof.hpp"
+#include "mpos/socketcan/can_signal.hpp"
 
 namespace mpos::config {
 
@@ -50,14 +51,28 @@ struct RobotConfig {
   bool holdon = false;
 };
 
-enum class SourceKind { kRsiTag, kUdpStream, kReplay };
+enum class SourceKind { kRsiTag, kUdpStream, kReplay, kCan };
+
+// A signal in a CAN frame (source: can): the interface, the field's layout, and an optional
+// request frame for a sensor that answers only when asked.
+struct CanSignalConfig {
+  std::string interface;  // can0, vcan0
+  socketcan::CanSignalLayout layout;
+  bool fd = false;  // the frame is CAN FD (the interface must be in CAN FD mode)
+  std::string unit;
+  bool has_request = false;
+  socketcan::CanMessage request;  // id, length and data of the request frame
+  double request_period_ms = 0.0;
+};
 
 struct SignalConfig {
   std::string name;
   SourceKind source = SourceKind::kRsiTag;
-  std::string tag;     // kRsiTag: the RSI tag, e.g. "AK.A1" or "DiL"
-  int channel = 0;     // kUdpStream: index of the value in the datagram
-  std::string column;  // kReplay: the trace's signal name (default: name)
+  std::string tag;      // kRsiTag: the RSI tag, e.g. "AK.A1" or "DiL"
+  int channel = 0;      // kUdpStream: index of the value in the datagram
+  std::string column;   // kReplay: the trace's signal name (default: name)
+  CanSignalConfig can;  // kCan
+  std::string where;    // "mposd.yaml:42:5: signals[3] 'd4'": where it was configured
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   double timeout_ms = 100.0;                                  // older is invalid

@@ -108,7 +108,7 @@ telemetry::StatusRecord Daemon::status_record() {
   k.telemetry_cycles = telemetry_->cycles_published();
   for (std::size_t i = 0; i < acquisition_.source_count(); ++i) {
     const SignalSource& source = acquisition_.source(i);
-    s.sources.push_back({std::string(source.kind()), source.source_counters()});
+    s.sources.push_back(source_status(source));
   }
   s.robot_connected = pipeline_->link_connected();
   return s;

@@ -67,6 +67,11 @@ nlohmann::json status_json(const telemetry::StatusRecord& s) {
   for (const telemetry::SourceStatus& source : s.sources) {
     nlohmann::json one = source_json(source.counters);
     one["kind"] = source.kind;
+    one["device"] = source.device;
+    one["state"] = source.state;
+    one["errors"] = source.errors;
+    one["reopens"] = source.reopens;
+    one["last_error"] = source.last_error;
     sources.push_back(one);
   }
   j["sources"] = sources;

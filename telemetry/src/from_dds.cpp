@@ -96,9 +96,14 @@ void from_dds(const mpos_telemetry_Status& in, StatusRecord& out) {
   out.sources.resize(sources);
   for (std::size_t i = 0; i < sources; ++i) {
     const mpos_telemetry_SourceCounters& from = in.sources._buffer[i];
-    out.sources[i] = SourceStatus{
-        name_of(from.kind),
-        SourceCounters{from.received, from.malformed, from.lost, from.stale, from.foreign}};
+    SourceStatus& to = out.sources[i];
+    to.kind = name_of(from.kind);
+    to.counters = {from.received, from.malformed, from.lost, from.stale, from.foreign};
+    to.device = name_of(from.device);
+    to.state = name_of(from.state);
+    to.errors = from.errors;
+    to.reopens = from.reopens;
+    to.last_error = name_of(from.last_error);
   }
   out.robot_connected = in.robot_connected;
 }

@@ -205,13 +205,16 @@ void counter_section(Frame& f, const StatusRecord& status) {
   }
   f.items(items);
   for (const SourceStatus& s : status.sources) {
-    f.line("source " + s.kind);
+    f.line("source " + s.kind + (s.device.empty() ? "" : " " + s.device) + ": " + s.state +
+           (s.last_error.empty() ? "" : " (last error: " + s.last_error + ")"));
     const SourceCounters& k = s.counters;
     f.items({{"received", std::to_string(k.received)},
              {"malformed", std::to_string(k.malformed)},
              {"lost", std::to_string(k.lost)},
              {"stale", std::to_string(k.stale)},
-             {"foreign", std::to_string(k.foreign)}});
+             {"foreign", std::to_string(k.foreign)},
+             {"errors", std::to_string(s.errors)},
+             {"reopens", std::to_string(s.reopens)}});
   }
 }
 

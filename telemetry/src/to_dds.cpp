@@ -97,6 +97,11 @@ bool to_dds(const StatusRecord& in, const std::string& daemon, OutgoingStatus& o
     to.lost = from.counters.lost;
     to.stale = from.counters.stale;
     to.foreign = from.counters.foreign;
+    copy_name(to.device, from.device);
+    copy_name(to.state, from.state);
+    to.errors = from.errors;
+    to.reopens = from.reopens;
+    copy_name(to.last_error, from.last_error);
   }
   point(s.sources, out.sources.data(), in.sources.size());
   s.robot_connected = in.robot_connected;

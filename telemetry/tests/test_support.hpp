@@ -116,7 +116,8 @@ inline StatusRecord make_status(std::int64_t t_ns = 123'456'789) {
   s.offset = {1.5, 2.5, -3.5, 0.25, 0.0, 0.75};
   s.robot = {{1.0, 2.0, 3.0, 0.1, 0.2, 0.3}, 4240, "none", 4.0, 17};
   s.counters = {1000, 999, 3, 1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19};
-  s.sources = {{"udp", {500, 1, 2, 3, 4}}, {"rsi", {999, 0, 0, 0, 0}}};
+  s.sources = {{"udp", {500, 1, 2, 3, 4}, "", "open", 0, 0, ""},
+               {"can", {999, 0, 7, 0, 0}, "can0", "lost", 12, 3, "CAN bus-off"}};
   s.robot_connected = true;
   return s;
 }

@@ -485,5 +485,63 @@ TEST_F(DaemonConfigTest, ReportsSyntaxErrorsAndMissingFiles) {
   EXPECT_THROW(load_daemon_config("/nonexistent/mposd.yaml"), FileError);
 }
 
+TEST_F(DaemonConfigTest, ACanSignalReadsItsFrameLayoutAndRequest) {
+  const DaemonConfig c = load(control() +
+                              "signals:\n"
+                              "  - {name: d1, source: can, interface: vcan0, id: 0x181, byte: 2,\n"
+                              "     bytes: 4, byte_order: big, signed: true, scale: 0.001,\n"
+                              "     offset: -5, unit: mm, request: {id: 0x601, data: \"01 a0\",\n"
+                              "     period_ms: 4}}\n"
+                              "  - {name: d2, source: can, interface: can1, id: 0x18FF0010,\n"
+                              "     extended: true, fd: true, byte: 40}\n");
+  ASSERT_EQ(c.signals.size(), 2U);
+  const CanSignalConfig& a = c.signals[0].can;
+  EXPECT_EQ(c.signals[0].source, SourceKind::kCan);
+  EXPECT_EQ(a.interface, "vcan0");
+  EXPECT_EQ(a.layout.id.value, 0x181U);
+  EXPECT_FALSE(a.layout.id.extended);
+  EXPECT_EQ(a.layout.byte_offset, 2);
+  EXPECT_EQ(a.layout.length, 4);
+  EXPECT_EQ(a.layout.order, socketcan::ByteOrder::kBig);
+  EXPECT_TRUE(a.layout.is_signed);
+  EXPECT_DOUBLE_EQ(a.layout.scale, 0.001);
+  EXPECT_DOUBLE_EQ(a.layout.offset, -5.0);
+  EXPECT_EQ(a.unit, "mm");
+  ASSERT_TRUE(a.has_request);
+  EXPECT_EQ(a.request.id.value, 0x601U);
+  EXPECT_EQ(a.request.length, 2);
+  EXPECT_EQ(a.request.data[1], 0xA0);
+  EXPECT_DOUBLE_EQ(a.request_period_ms, 4.0);
+  const CanSignalConfig& b = c.signals[1].can;
+  EXPECT_TRUE(b.layout.id.extended);
+  EXPECT_EQ(b.layout.id.value, 0x18FF0010U);
+  EXPECT_TRUE(b.fd);
+  EXPECT_EQ(b.layout.byte_offset, 40);
+  EXPECT_NE(c.signals[1].where.find(":5:"), std::string::npos) << c.signals[1].where;
+  EXPECT_NE(c.signals[1].where.find("signals[1] 'd2'"), std::string::npos) << c.signals[1].where;
+}
+
+TEST_F(DaemonConfigTest, BadCanSignalsAreRefusedNamingTheKeyAndLine) {
+  const std::string head = control() + "signals:\n";
+  expect_error(head + "  - {name: d1, source: can, id: 0x181}\n", 3, "'signals[0].interface'");
+  expect_error(head + "  - {name: d1, source: can, interface: can0}\n", 3, "CAN id");
+  expect_error(head + "  - {name: d1, source: can, interface: can0, id: 0x800}\n", 3,
+               "is above 2047");
+  expect_error(head + "  - {name: d1, source: can, interface: can0, id: 0x18g}\n", 3,
+               "is not a number");
+  expect_error(head + "  - {name: d1, source: can, interface: can0, id: 1, byte: 6, bytes: 4}\n", 3,
+               "do not fit a 8-byte frame (fd: true for CAN FD)");
+  expect_error(head + "  - {name: d1, source: can, interface: can0, id: 1, scale: 0}\n", 3,
+               "must not be 0");
+  expect_error(head +
+                   "  - {name: d1, source: can, interface: can0, id: 1,\n"
+                   "     request: {id: 2, data: \"123\", period_ms: 4}}\n",
+               4, "bytes in hexadecimal");
+  expect_error(head + "  - {name: d1, source: can, interface: can0, id: 1, request: {id: 2}}\n", 3,
+               "period_ms");
+  expect_error(head + "  - {name: d1, source: udp, channel: 0, id: 0x181}\n", 3,
+               "'signals[0].id': only for source: can");
+}
+
 }  // namespace
 }  // namespace mpos::config

@@ -76,8 +76,8 @@ bool encode(const CanSignalLayout& l, double value, std::span<std::uint8_t> data
     const double hi = bits >= 64 ? static_cast<double>(std::numeric_limits<std::uint64_t>::max())
                                  : std::ldexp(1.0, static_cast<int>(bits)) - 1.0;
     const double clamped = std::isnan(counts) ? 0.0 : std::fmin(std::fmax(counts, 0.0), hi);
-    raw = clamped >= 18446744073709549568.0 ? ~std::uint64_t{0}
-                                            : static_cast<std::uint64_t>(clamped);
+    raw =
+        clamped >= 18446744073709549568.0 ? ~std::uint64_t{0} : static_cast<std::uint64_t>(clamped);
   }
   for (std::uint8_t i = 0; i < l.length; ++i) {
     const unsigned shift = l.order == ByteOrder::kLittle ? 8U * i : 8U * (l.length - 1U - i);

@@ -38,8 +38,9 @@ bool RawCanPort::try_open(const char*& what, int& error) noexcept {
   }
   const unsigned index = if_nametoindex(interface_.c_str());
   if (index == 0) {
-    what = "no such interface (ip link shows the CAN interfaces; a vcan: ip link add dev NAME "
-           "type vcan)";
+    what =
+        "no such interface (ip link shows the CAN interfaces; a vcan: ip link add dev NAME "
+        "type vcan)";
     error = errno;
     return false;
   }
@@ -71,8 +72,9 @@ bool RawCanPort::try_open(const char*& what, int& error) noexcept {
       return fail("cannot read the interface's MTU");
     }
     if (req.ifr_mtu != static_cast<int>(CANFD_MTU)) {
-      what = "the interface is not in CAN FD mode (its MTU is not 72: ip link set NAME mtu 72, or "
-             "fd on for a real controller)";
+      what =
+          "the interface is not in CAN FD mode (its MTU is not 72: ip link set NAME mtu 72, or "
+          "fd on for a real controller)";
       ::close(fd);
       return false;
     }
@@ -128,8 +130,9 @@ CanRead RawCanPort::read(CanMessage& out, int& error) noexcept {
   }
   canfd_frame frame{};
   iovec io{&frame, sizeof frame};
-  alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))>
-      control{};
+  alignas(cmsghdr)
+      std::array<char, CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))>
+          control{};
   msghdr msg{};
   msg.msg_iov = &io;
   msg.msg_iovlen = 1;

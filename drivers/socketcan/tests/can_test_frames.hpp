@@ -37,8 +37,9 @@ inline SocketCanConfig three_sensor_config() {
   return c;
 }
 
-inline CanMessage frame_with(const CanSignalLayout& a, double va, const CanSignalLayout* b = nullptr,
-                             double vb = 0.0, std::int64_t at_ns = 1000) {
+inline CanMessage frame_with(const CanSignalLayout& a, double va,
+                             const CanSignalLayout* b = nullptr, double vb = 0.0,
+                             std::int64_t at_ns = 1000) {
   CanMessage m;
   m.id = a.id;
   m.length = 8;

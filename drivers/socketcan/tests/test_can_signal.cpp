@@ -67,8 +67,8 @@ TEST(CanSignal, EncodeThenDecodeRoundTripsToTheResolution) {
         ASSERT_TRUE(encode(l, value, data));
         double back = 0;
         ASSERT_TRUE(decode(l, data, back));
-        EXPECT_NEAR(back, value, 0.5e-4) << "order " << static_cast<int>(order) << " signed "
-                                         << is_signed;
+        EXPECT_NEAR(back, value, 0.5e-4)
+            << "order " << static_cast<int>(order) << " signed " << is_signed;
       }
     }
   }

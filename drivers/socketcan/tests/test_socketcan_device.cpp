@@ -28,10 +28,10 @@ std::int64_t now_ns() {
 
 bool have_interface(const char* name) { return if_nametoindex(name) != 0; }
 
-#define REQUIRE_KERNEL_TIER(interface)                                                       \
-  if (std::getenv("MPOS_KERNEL_TIER") == nullptr || !have_interface(interface)) {           \
+#define REQUIRE_KERNEL_TIER(interface)                                                        \
+  if (std::getenv("MPOS_KERNEL_TIER") == nullptr || !have_interface(interface)) {             \
     GTEST_SKIP() << "needs the kernel tier's " interface " (tests/kernel/run_tier.sh runs " \
-                    "this inside a PREEMPT_RT VM)";                                          \
+                    "this inside a PREEMPT_RT VM)"; \
   }
 
 void set_link_up(const char* name, bool up) {

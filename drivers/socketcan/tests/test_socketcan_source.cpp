@@ -29,7 +29,8 @@ TEST(SocketCanSource, DecodesEachSignalFromItsFrameWithTheKernelStamp) {
   const CanSignalLayout d1 = test::distance_u16(0);
   const CanSignalLayout d2 = test::distance_u16(2);
   r.port->inbox.push_back(test::frame_with(d1, 42.17, &d2, 80.5, 5'000));
-  r.port->inbox.push_back(test::frame_with(test::distance_s32_extended(), -12.345, nullptr, 0, 6'000));
+  r.port->inbox.push_back(
+      test::frame_with(test::distance_s32_extended(), -12.345, nullptr, 0, 6'000));
   r.source->poll(10'000, r.frame);
   EXPECT_NEAR(r.frame.values[0], 42.17, 1e-9);
   EXPECT_NEAR(r.frame.values[1], 80.5, 1e-9);
@@ -167,7 +168,7 @@ TEST(SocketCanSource, RequestFramesGoOutOncePerPeriodNotInABurstAfterAStall) {
   for (std::int64_t t = 0; t < 20'000'000; t += 1'000'000) {
     r.source->poll(t, r.frame);
   }
-  EXPECT_EQ(r.port->sent.size(), 5U);  // at 0, 4, 8, 12, 16 ms
+  EXPECT_EQ(r.port->sent.size(), 5U);    // at 0, 4, 8, 12, 16 ms
   r.source->poll(100'000'000, r.frame);  // a stall of 80 ms: one frame, not twenty
   r.source->poll(101'000'000, r.frame);
   EXPECT_EQ(r.port->sent.size(), 6U);

@@ -139,10 +139,16 @@ struct RobotStatus {
   bool operator==(const RobotStatus&) const = default;
 };
 
-// One signal source's counts (hal/signal_source.hpp), by its kind: "udp", "rsi", "replay", …
+// One signal source's counts (hal/signal_source.hpp), by its kind: "udp", "rsi", "replay",
+// "can", …, and how its device is doing (hal/device_lifecycle.hpp).
 struct SourceStatus {
   std::string kind;
   SourceCounters counters;
+  std::string device;         // "can0", "/dev/video0"; "" for a source with none
+  std::string state = "open";  // open, lost (retried), closed (a reopen failed; retried)
+  std::uint64_t errors = 0;    // device problems noted (error frames, timeouts, failed reads)
+  std::uint64_t reopens = 0;
+  std::string last_error;  // the last problem, "" none
 
   bool operator==(const SourceStatus&) const = default;
 };

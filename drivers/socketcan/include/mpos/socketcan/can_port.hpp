@@ -11,10 +11,10 @@
 namespace mpos::socketcan {
 
 enum class CanRead : std::uint8_t {
-  kMessage,  // `out` holds the next frame
-  kNothing,  // nothing waiting
+  kMessage,    // `out` holds the next frame
+  kNothing,    // nothing waiting
   kMalformed,  // a datagram of neither CAN nor CAN FD size (dropped)
-  kFailed,   // the port is unusable until reopened (`error`: errno)
+  kFailed,     // the port is unusable until reopened (`error`: errno)
 };
 
 class CanPort {

@@ -1,0 +1,41 @@
+#pragma once
+// The signal sources mposd reads besides the robot's own RSI tags, built from the config's
+// signals: the UDP stream, a replayed trace, one CAN source per interface. Owns them, starts
+// them (a missing device stops start-up with its name and config line), services them from the
+// main loop (a lost device is reopened with back-off and its loss and return are logged) and
+// stops them.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "daemon_config.hpp"
+#include "mpos/hal/signal_source.hpp"
+#include "mpos/rt/acquisition_stage.hpp"
+#include "mpos/telemetry/records.hpp"
+#include "mpos/udp/udp_signal_source.hpp"
+
+namespace mpos::daemon {
+
+class SignalSources {
+ public:
+  // Builds the sources and adds them to `acquisition` (after whatever it already has). Throws
+  // with what is wrong (a port in use, a trace that lacks a column).
+  SignalSources(const config::DaemonConfig& cfg, rt::AcquisitionStage& acquisition);
+
+  void start();  // throws DeviceError
+  void service(std::int64_t now_ns);
+  void stop() noexcept;
+
+  const udp::UdpSignalSource* udp() const noexcept { return udp_; }
+
+ private:
+  std::vector<std::unique_ptr<SignalSource>> owned_;
+  std::vector<DeviceState> last_state_;
+  const udp::UdpSignalSource* udp_ = nullptr;
+};
+
+// A source's counts and device health as status and DDS show them.
+telemetry::SourceStatus source_status(const SignalSource& source);
+
+}  // namespace mpos::daemon
