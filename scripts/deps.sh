@@ -8,6 +8,7 @@ packages=(
   clang-format clang-tidy clang libclang-rt-14-dev
   libyaml-cpp-dev libpugixml-dev libtinyxml2-dev libboost-dev
   cyclonedds-dev cyclonedds-tools
+  libgpiod-dev
   python3-matplotlib python3-numpy
 )
 missing=()
