@@ -39,6 +39,7 @@ if(MPOS_BUILD_TESTS)
   # MPOS_GPIO_SIM_DIR and MPOS_GPIO_CHIP. One at a time: the cases share the simulated chip.
   if(MPOS_WITH_LIBGPIOD)
     add_executable(gpiod_device_tests tests/device/test_gpiod_device.cpp)
+    target_include_directories(gpiod_device_tests PRIVATE tests)
     target_link_libraries(gpiod_device_tests PRIVATE mpos_gpiod_libgpiod GTest::gmock GTest::gtest_main
                           mpos_warnings)
     gtest_discover_tests(gpiod_device_tests DISCOVERY_TIMEOUT 60

@@ -17,7 +17,7 @@
 #include <fstream>
 #include <string>
 
-#include "mpos/gpiod/gpio_handshake.hpp"
+#include "handshake_fixture.hpp"
 #include "mpos/gpiod/libgpiod_backend.hpp"
 #include "mpos/hal/clock.hpp"
 
@@ -50,12 +50,7 @@ class GpiodDevice : public ::testing::Test {
   }
 
   static GpioHandshakeConfig config() {
-    GpioHandshakeConfig c;
-    c.line(HandshakeLine::kRequest).name = "mpos-request";
-    c.line(HandshakeLine::kDone).name = "mpos-done";
-    c.line(HandshakeLine::kFault).name = "mpos-fault";
-    c.line(HandshakeLine::kInTolerance).name = "mpos-in-tolerance";
-    c.line(HandshakeLine::kCameraTrigger).name = "mpos-camera-trigger";
+    GpioHandshakeConfig c = test::all_lines_config();
     c.consumer = "mpos-device-test";
     return c;
   }
@@ -81,15 +76,25 @@ class GpiodDevice : public ::testing::Test {
   // The chip's name as the search lists it: gpiochipN.
   std::string chip_name() const { return chip_.substr(chip_.rfind('/') + 1); }
 
+  // Moves the request wire with its pull and returns the edge's timestamp, checked to be the
+  // kernel's, on CLOCK_MONOTONIC, between the write and the read that saw it.
+  std::int64_t pull_and_see_edge(GpioHandshake& io, bool up) const {
+    const std::int64_t before = monotonic_ns();
+    set_pull(kRequestOffset, up);
+    pollfd p{io.event_fd(HandshakeLine::kRequest), POLLIN | POLLPRI, 0};
+    EXPECT_EQ(::poll(&p, 1, kEdgeWaitMs), 1) << "no edge on mpos-request after pull " << up;
+    LineLevel level;
+    EXPECT_TRUE(io.read(HandshakeLine::kRequest, level));
+    const std::int64_t after = monotonic_ns();
+    EXPECT_EQ(level.high, up);
+    EXPECT_GE(level.changed_ns, before);
+    EXPECT_LE(level.changed_ns, after);
+    return level.changed_ns;
+  }
+
   std::string sim_dir_;
   std::string chip_;
 };
-
-// Waits for the request line's event fd to poll readable.
-bool edge_pending(const GpioHandshake& io) {
-  pollfd p{io.event_fd(HandshakeLine::kRequest), POLLIN | POLLPRI, 0};
-  return ::poll(&p, 1, kEdgeWaitMs) == 1;
-}
 
 TEST_F(GpiodDevice, TheBackendFindsTheLinesOnTheSimulatedChip) {
   const auto backend = make_libgpiod_backend();
@@ -106,26 +111,9 @@ TEST_F(GpiodDevice, RequestEdgesComeWithKernelTimestampsInOrderOnTheMonotonicClo
   ASSERT_TRUE(io.read(HandshakeLine::kRequest, level));
   EXPECT_FALSE(level.high);
 
-  const std::int64_t before_rise = monotonic_ns();
-  set_pull(kRequestOffset, true);
-  ASSERT_TRUE(edge_pending(io)) << "no edge on mpos-request after pull-up";
-  ASSERT_TRUE(io.read(HandshakeLine::kRequest, level));
-  const std::int64_t after_rise = monotonic_ns();
-  EXPECT_TRUE(level.high);
-  // Stamped by the kernel between our write and our read, on CLOCK_MONOTONIC.
-  EXPECT_GE(level.changed_ns, before_rise);
-  EXPECT_LE(level.changed_ns, after_rise);
-  const std::int64_t rise_ns = level.changed_ns;
-
-  const std::int64_t before_fall = monotonic_ns();
-  set_pull(kRequestOffset, false);
-  ASSERT_TRUE(edge_pending(io)) << "no edge on mpos-request after pull-down";
-  ASSERT_TRUE(io.read(HandshakeLine::kRequest, level));
-  const std::int64_t after_fall = monotonic_ns();
-  EXPECT_FALSE(level.high);
-  EXPECT_GE(level.changed_ns, before_fall);
-  EXPECT_LE(level.changed_ns, after_fall);
-  EXPECT_GT(level.changed_ns, rise_ns);
+  const std::int64_t rise_ns = pull_and_see_edge(io, true);
+  const std::int64_t fall_ns = pull_and_see_edge(io, false);
+  EXPECT_GT(fall_ns, rise_ns);
   EXPECT_EQ(io.health().state, DeviceState::kOpen);
 }
 
