@@ -9,6 +9,8 @@
 //   treats an event as "the level is now X", not as a toggle.
 // - The event FIFO holds 16 events and drops newer ones silently when full.
 // - v1 has no debounce: the handshake debounces in software.
+// RT calls: libgpiod 1.6 reads events into a stack buffer and gets/sets values through a
+// stack-held handle request (core.c), one read() or ioctl() each, no heap.
 
 #include <fcntl.h>
 #include <gpiod.h>

@@ -63,7 +63,7 @@ class GpioHandshake final : public DigitalIo {
   void write(HandshakeLine line, bool high) noexcept override;
 
   // The fd that polls readable when the request line has edges (-1 when not open), for a
-  // caller that sleeps on it.
+  // caller that sleeps on it. A reopen changes it: fetch it again when health().reopens grows.
   int event_fd(HandshakeLine line) const noexcept;
 
  private:
