@@ -30,9 +30,10 @@ if(MPOS_BUILD_TESTS)
   mpos_add_gtest(gpiod_tests tests/test_debounced_input.cpp tests/test_gpio_handshake.cpp
                  tests/test_gpio_handshake_recovery.cpp LIBS mpos_gpiod GTest::gmock)
   target_include_directories(gpiod_tests PRIVATE tests)
-  # Replaces operator new to count heap use; the sanitizers replace it themselves.
-  if(NOT MPOS_SANITIZE AND NOT MPOS_TSAN)
-    mpos_add_gtest(gpiod_no_heap_tests tests/test_gpio_handshake_no_heap.cpp LIBS mpos_gpiod)
+  # Counts heap calls with malloc interposed (tests/support/heap_counter.hpp).
+  if(MPOS_HEAP_COUNTING)
+    mpos_add_gtest(gpiod_no_heap_tests tests/test_gpio_handshake_no_heap.cpp
+                   LIBS mpos_gpiod mpos_test_heap_counter)
     target_include_directories(gpiod_no_heap_tests PRIVATE tests)
   endif()
   # Against the real kernel's gpio-sim (the PREEMPT_RT VM tier); skips without

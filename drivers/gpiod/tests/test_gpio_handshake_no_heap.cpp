@@ -1,54 +1,28 @@
 // read() and write() run on the RT thread, so after start() they must never touch the heap:
 // not while edges arrive and outputs toggle, not while the FIFO overflows, not when the device
-// is lost. This binary replaces the global operator new with one that counts the calls made
-// while a test has opened a counting window (the C++ code under test allocates only through
-// operator new; the libgpiod backend's RT calls are plain syscalls, see its comments).
+// is lost. malloc and friends are interposed (tests/support/heap_counter.hpp) and counted while
+// a test has opened a counting window (the libgpiod backend's RT calls are plain syscalls, see
+// its comments).
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstdlib>
-#include <new>
 
 #include "handshake_fixture.hpp"
+#include "heap_counter.hpp"
 
 namespace {
 
-std::atomic<bool> g_window_open{false};
-std::atomic<std::uint64_t> g_heap_calls_in_window{0};
-
-// Counted, then served by malloc (so operator delete's free() matches it).
-void* allocate_counted(std::size_t bytes) {
-  if (g_window_open.load(std::memory_order_relaxed)) {
-    g_heap_calls_in_window.fetch_add(1, std::memory_order_relaxed);
-  }
-  void* p = std::malloc(bytes > 0 ? bytes : 1);
-  if (p == nullptr) {
-    throw std::bad_alloc();
-  }
-  return p;
-}
-
-// Runs `rt_work` with the window open and returns how many heap calls it made.
+// Runs `rt_work` counting on this thread and returns how many heap calls it made.
 template <typename F>
 std::uint64_t heap_calls_during(F&& rt_work) {
-  g_heap_calls_in_window.store(0);
-  g_window_open.store(true);
+  const mpos::test::HeapCountScope scope;
   rt_work();
-  g_window_open.store(false);
-  return g_heap_calls_in_window.load();
+  return scope.calls();
 }
 
 }  // namespace
-
-// The unaligned forms only: nothing here asks for over-aligned memory.
-void* operator new(std::size_t bytes) { return allocate_counted(bytes); }
-void* operator new[](std::size_t bytes) { return allocate_counted(bytes); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t /*bytes*/) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t /*bytes*/) noexcept { std::free(p); }
 
 namespace mpos::gpiod::test {
 namespace {
@@ -59,7 +33,7 @@ TEST(GpioHandshakeNoHeap, TheCounterSeesAnAllocation) {
     auto* volatile p = new int(7);
     delete p;
   });
-  EXPECT_EQ(calls, 1U);
+  EXPECT_EQ(calls, 2U);  // the new and the delete
 }
 
 TEST(GpioHandshakeNoHeap, ReadAndWriteNeverAllocateAfterStart) {
