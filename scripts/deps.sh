@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libcli11-dev nlohmann-json3-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev liblapacke-dev
   clang-format clang-tidy clang libclang-rt-14-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev libpugixml-dev libtinyxml2-dev libboost-dev
   cyclonedds-dev cyclonedds-tools
   python3-matplotlib python3-numpy

@@ -1,0 +1,40 @@
+# The camera: V4L2 mmap capture, feature extraction on the luma image (blob, edge, gap) and the
+# signal source that joins them through a processing thread. OpenCV's core, imgproc and
+# imgcodecs come from Debian's -dev packages, which ship no CMake package file: found by hand.
+find_path(MPOS_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(module core imgproc imgcodecs)
+  find_library(MPOS_OPENCV_${module} opencv_${module} REQUIRED)
+  add_library(mpos_opencv_${module} UNKNOWN IMPORTED)
+  set_target_properties(mpos_opencv_${module} PROPERTIES
+    IMPORTED_LOCATION ${MPOS_OPENCV_${module}}
+    INTERFACE_SYSTEM_INCLUDE_DIRECTORIES ${MPOS_OPENCV_INCLUDE_DIR}
+    INTERFACE_INCLUDE_DIRECTORIES ${MPOS_OPENCV_INCLUDE_DIR})
+endforeach()
+
+add_library(mpos_v4l2
+  src/camera_config.cpp
+  src/features.cpp
+  src/copy_luma.cpp
+  src/v4l2_capture.cpp
+  src/v4l2_controls.cpp
+  src/fake_frame_source.cpp
+  src/camera_signal_source.cpp)
+target_include_directories(mpos_v4l2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mpos_v4l2
+  PUBLIC mpos_hal mpos_rt mpos_opencv_core Threads::Threads
+  PRIVATE mpos_opencv_imgcodecs mpos_warnings)
+
+if(MPOS_BUILD_TESTS)
+  mpos_add_gtest(v4l2_tests
+    tests/test_camera_config.cpp
+    tests/test_features.cpp
+    tests/test_camera_signal_source.cpp
+    LIBS mpos_v4l2 mpos_opencv_imgproc mpos_opencv_imgcodecs)
+  # Replaces malloc to count the processing thread's heap calls: not under the sanitizers.
+  if(NOT MPOS_SANITIZE AND NOT MPOS_TSAN)
+    mpos_add_gtest(v4l2_no_heap_tests tests/test_no_heap_in_processing.cpp
+                   LIBS mpos_v4l2 mpos_opencv_imgproc)
+  endif()
+  # Runs against a real kernel's vivid device (MPOS_V4L2_DEVICE=/dev/videoN); skips without.
+  mpos_add_gtest(v4l2_device_tests tests/test_vivid_device.cpp LIBS mpos_v4l2)
+endif()
