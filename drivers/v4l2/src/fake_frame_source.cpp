@@ -15,7 +15,7 @@ cv::Mat to_yuyv(const cv::Mat& grey) {
     const auto* src = grey.ptr<std::uint8_t>(r);
     auto* dst = wire.ptr<std::uint8_t>(r);
     for (int c = 0; c < grey.cols; ++c) {
-      dst[2 * c] = src[c];
+      dst[2 * static_cast<std::ptrdiff_t>(c)] = src[c];
     }
   }
   return wire;

@@ -129,7 +129,7 @@ void V4l2Capture::set_format() {
              size_text(fmt.fmt.pix.width, fmt.fmt.pix.height),
          0);
   }
-  const std::size_t min_line = (config_.format == PixelFormat::kGrey ? 1U : 2U) * w;
+  const std::size_t min_line = std::size_t{config_.format == PixelFormat::kGrey ? 1U : 2U} * w;
   bytes_per_line_ = std::max<std::size_t>(fmt.fmt.pix.bytesperline, min_line);
 }
 
