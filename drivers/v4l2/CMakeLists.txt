@@ -31,9 +31,9 @@ if(MPOS_BUILD_TESTS)
     tests/test_camera_signal_source.cpp
     LIBS mpos_v4l2 mpos_opencv_imgproc mpos_opencv_imgcodecs)
   # Replaces malloc to count the processing thread's heap calls: not under the sanitizers.
-  if(NOT MPOS_SANITIZE AND NOT MPOS_TSAN)
+  if(MPOS_HEAP_COUNTING)
     mpos_add_gtest(v4l2_no_heap_tests tests/test_no_heap_in_processing.cpp
-                   LIBS mpos_v4l2 mpos_opencv_imgproc)
+                   LIBS mpos_v4l2 mpos_opencv_imgproc mpos_test_heap_counter)
   endif()
   # Runs against a real kernel's vivid device (MPOS_V4L2_DEVICE=/dev/videoN); skips without.
   mpos_add_gtest(v4l2_device_tests tests/test_vivid_device.cpp LIBS mpos_v4l2)

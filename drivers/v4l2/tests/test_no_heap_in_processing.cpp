@@ -1,11 +1,10 @@
 // The camera's processing thread and the RT poll() touch no heap once running: every heap call
-// of this binary goes through the counters below, which count only on threads that opted in
+// of this binary goes through tests/support/heap_counter.hpp, which counts only on threads that opted in
 // (the processing thread from its loop entry hook; the test thread around poll()). 600 YUYV
 // frames with every fault path in between must count 0.
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <memory>
@@ -13,63 +12,14 @@
 #include "camera_fixtures.hpp"
 #include "mpos/v4l2/camera_signal_source.hpp"
 #include "mpos/v4l2/fake_frame_source.hpp"
+#include "heap_counter.hpp"
 #include "wait_for.hpp"
 
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-}
-
 namespace {
-thread_local bool t_watched = false;
-std::atomic<std::uint64_t> g_heap_calls{0};
-
-inline void seen() noexcept {
-  if (t_watched) {
-    g_heap_calls.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-void watch(const char* /*thread*/) { t_watched = true; }
-void unwatch(const char* /*thread*/) { t_watched = false; }
+// Counting per thread (tests/support/heap_counter.hpp interposes malloc in this binary).
+void watch(const char* thread) { mpos::test::start_heap_counting(thread); }
+void unwatch(const char* thread) { mpos::test::stop_heap_counting(thread); }
 }  // namespace
-
-// Every allocator entry point glibc has, so OpenCV's fastMalloc (posix_memalign) counts too.
-extern "C" {
-void* malloc(std::size_t n) {
-  seen();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t k, std::size_t n) {
-  seen();
-  return __libc_calloc(k, n);
-}
-void* realloc(void* p, std::size_t n) {
-  seen();
-  return __libc_realloc(p, n);
-}
-void free(void* p) {
-  if (p != nullptr) {
-    seen();
-  }
-  __libc_free(p);
-}
-void* memalign(std::size_t a, std::size_t n) {
-  seen();
-  return __libc_memalign(a, n);
-}
-void* aligned_alloc(std::size_t a, std::size_t n) {
-  seen();
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** out, std::size_t a, std::size_t n) {
-  seen();
-  *out = __libc_memalign(a, n);
-  return *out == nullptr ? ENOMEM : 0;
-}
-}
 
 namespace mpos::v4l2 {
 namespace {
@@ -79,7 +29,8 @@ TEST(NoHeapInProcessing, TheCounterSeesAWatchedThreadsAllocations) {
   cv::Mat m(8, 8, CV_8UC1);  // OpenCV's allocator: must be seen
   m.release();
   unwatch("probe");
-  EXPECT_GE(g_heap_calls.exchange(0), 2U);  // at least the buffer and its release
+  EXPECT_GE(mpos::test::heap_calls(), 2U);  // at least the buffer and its release
+  mpos::test::reset_heap_counter();
 }
 
 TEST(NoHeapInProcessing, SixHundredFramesWithFaultsAllocateNothing) {
@@ -96,7 +47,7 @@ TEST(NoHeapInProcessing, SixHundredFramesWithFaultsAllocateNothing) {
   source.start();
   SignalFrame frame;
   frame.count = 5;
-  g_heap_calls.store(0);
+  mpos::test::reset_heap_counter();
 
   constexpr std::uint32_t kFrames = 600;
   std::uint32_t sequence = 0;
@@ -119,7 +70,7 @@ TEST(NoHeapInProcessing, SixHundredFramesWithFaultsAllocateNothing) {
   watch("acquisition");
   source.poll(kFrames, frame);
   unwatch("acquisition");
-  const std::uint64_t calls = g_heap_calls.load();
+  const std::uint64_t calls = mpos::test::heap_calls();
   source.stop();
 
   EXPECT_EQ(source.counters().dropped.load(), 2U * (kFrames / 50));
