@@ -129,6 +129,7 @@ Daemon::Daemon(config::DaemonConfig cfg)
   pc.rsi.limits.max_offset_mm = cfg_.limits.max_offset_mm;
   pc.rsi.limits.max_offset_deg = cfg_.limits.max_offset_deg;
   pc.rsi.silence_cycles = cfg_.robot.silence_cycles;
+  pc.answer_budget_ns = std::int64_t{cfg_.robot.answer_budget_us} * 1000;
   pc.rsi.status_output = output_index(lc.output_tags, cfg_.robot.status_tag);
   pc.rsi.done_output = output_index(lc.output_tags, cfg_.robot.done_tag);
   pc.rsi.fault_output = output_index(lc.output_tags, cfg_.robot.fault_tag);
@@ -141,7 +142,7 @@ Daemon::Daemon(config::DaemonConfig cfg)
     const config::SignalConfig& s = cfg_.signals[i];
     if (s.source == config::SourceKind::kRsiTag) {
       if (!rsi_tags_) {
-        rsi_tags_ = std::make_unique<rt::RsiTagSource>(pipeline_->robot_inputs());
+        rsi_tags_ = std::make_unique<rt::RsiTagSource>();
       }
       const auto& tags = cfg_.robot.input_tags;
       const auto tag =
@@ -151,7 +152,7 @@ Daemon::Daemon(config::DaemonConfig cfg)
     }
   }
   if (any_rsi) {
-    acquisition_.add_source(rsi_tags_.get());
+    pipeline_->use_rsi_tags(*rsi_tags_);  // judged in the compute thread, from each packet
   }
   sources_ = std::make_unique<SignalSources>(cfg_, acquisition_);
   sources_->start();  // a missing device stops start-up here, named with its config line

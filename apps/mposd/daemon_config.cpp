@@ -187,10 +187,11 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
   if (!top.has("robot")) {
     return;
   }
-  const MapReader r(top.child("robot"), top.file(), "robot",
-                    {"listen_address", "listen_port", "robot_address", "robot_port", "cycle_ms",
-                     "sensor_type", "correction_mode", "silence_cycles", "dofs", "input_tags",
-                     "status_tag", "done_tag", "fault_tag", "request_tag", "holdon"});
+  const MapReader r(
+      top.child("robot"), top.file(), "robot",
+      {"listen_address", "listen_port", "robot_address", "robot_port", "cycle_ms", "sensor_type",
+       "correction_mode", "silence_cycles", "dofs", "input_tags", "status_tag", "done_tag",
+       "fault_tag", "request_tag", "holdon", "answer_budget_us"});
   r.optional("listen_address", robot.listen_address);
   check_ipv4(r, "listen_address", robot.listen_address);
   r.optional("listen_port", robot.listen_port, 1, 65535);
@@ -206,6 +207,8 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
                    ? CorrectionMode::kRelative
                    : CorrectionMode::kAbsolute;
   r.optional("silence_cycles", robot.silence_cycles, 1, 1000);
+  // Waiting longer than a quarter of the cycle would eat the controller's own margin.
+  r.optional("answer_budget_us", robot.answer_budget_us, 0, robot.cycle_ms * 250);
   if (r.has("dofs")) {
     robot.dofs = read_dof_list(r, "dofs");
   }

@@ -40,6 +40,9 @@ struct RobotConfig {
   std::string sensor_type = "ImFree";  // <Sen Type="…">, as in the robot's RSI config
   CorrectionMode mode = CorrectionMode::kRelative;
   int silence_cycles = 10;  // the robot is gone after this many cycles without a packet
+  // How long after a packet's receipt its answer may wait for the command computed from that
+  // packet's own values, µs (0: answer at once with the previous packet's command).
+  int answer_budget_us = 400;
   std::vector<Dof> dofs{Dof::X, Dof::Y, Dof::Z};  // RKorr components mposd drives
   std::vector<std::string> input_tags;  // RSI tags read from <Rob> (signals refer to them)
   std::string status_tag;               // output tags written in <Sen>; empty: not sent

@@ -106,6 +106,9 @@ telemetry::StatusRecord Daemon::status_record() {
   k.resumed = c.resumed.load();
   k.training_drops = pipeline_->training_drops();
   k.telemetry_cycles = telemetry_->cycles_published();
+  if (const rt::RsiTagSource* tags = pipeline_->rsi_tags()) {
+    s.sources.push_back(source_status(*tags));
+  }
   for (std::size_t i = 0; i < acquisition_.source_count(); ++i) {
     const SignalSource& source = acquisition_.source(i);
     s.sources.push_back(source_status(source));

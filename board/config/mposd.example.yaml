@@ -24,6 +24,9 @@ robot:
                             # ASCII characters, none of " ' < > & (default ImFree)
   correction_mode: relative # relative: each RKorr adds to the offset; absolute: RKorr is the offset
   silence_cycles: 10        # cycles without a packet before the robot counts as gone (default 10)
+  answer_budget_us: 400     # how long after a packet's receipt its answer waits for the command
+                            # computed from that packet's own values, µs; later, the newest command
+                            # goes (counted: compute_overruns). 0..cycle/4; 0: never wait (default 400)
   dofs: [X, Y, Z]           # RKorr components mposd drives; the others are sent as 0 (default X, Y, Z)
   input_tags: [AK.A1, AK.A2, AK.A3, AK.A4, In.i1]  # values read from <Rob>: Name or Group.attr, at
                             # most 32, each part [A-Za-z_][A-Za-z0-9_]*, ≤ 31 characters (default none)

@@ -12,13 +12,13 @@
 #include <string_view>
 #include <thread>
 
+#include "heap_counter.hpp"
 #include "mpos/hal/clock.hpp"
 #include "mpos/replay/trace_replay_source.hpp"
 #include "mpos/rsi/udp_rsi_link.hpp"
 #include "mpos/rt/loop_hooks.hpp"
 #include "mpos/rt/pipeline.hpp"
 #include "mpos/training/solver.hpp"
-#include "heap_counter.hpp"
 
 namespace mpos {
 namespace {
@@ -27,7 +27,7 @@ TEST(NoHeapInRtLoop, CountingWorks) {
   // The counter must see an allocation on a counting thread, or a 0 below would prove nothing.
   std::thread t([] {
     test::start_heap_counting("probe");
-    void* p = std::malloc(64);
+    void* volatile p = std::malloc(64);  // volatile: the compiler may not elide the pair
     std::free(p);
     test::stop_heap_counting("probe");
   });
@@ -58,14 +58,15 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   rt::PipelineConfig pc;
   pc.acquisition_period_ns = 1'000'000;
   pc.rsi.cycle_ns = 1'000'000;
-  pc.rsi.silence_cycles = 100;  // this test is about the heap: a stall of the VM is no silence
+  pc.rsi.silence_cycles = 100;    // this test is about the heap: a stall of the VM is no silence
+  pc.answer_budget_ns = 200'000;  // at most a quarter of the cycle, as mposd's config allows
   pc.rsi.status_output = 0;
   pc.rsi.done_output = 1;
   pc.rsi.fault_output = 2;
   rt::Pipeline pipeline(pc, link, acquisition);
-  rt::RsiTagSource tags(pipeline.robot_inputs());
+  rt::RsiTagSource tags;
   tags.add_channel({0, 4});
-  acquisition.add_source(&tags);
+  pipeline.use_rsi_tags(tags);
 
   rt::ActiveModel model;
   model.version = 1;
@@ -209,7 +210,9 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
       << rt::to_string(while_tracking.fault) << " "
       << static_cast<int>(while_tracking.fault_detail);
   EXPECT_NE(while_tracking.offset, PoseVector::Zero());
-  EXPECT_EQ(pipeline.last_command().fault, rt::FaultCode::kRobotLost);  // silence: safe stop
+  EXPECT_EQ(pipeline.last_command().fault, rt::FaultCode::kRobotLost)  // silence: safe stop
+      << "detail " << static_cast<int>(pipeline.last_command().fault_detail) << ", IPOC "
+      << pipeline.last_command().ipoc;
   EXPECT_EQ(pipeline.link_counters().silences.load(), 1U);
   EXPECT_EQ(test::heap_calls(), 0U) << "heap calls on RT threads after start-up";
 }

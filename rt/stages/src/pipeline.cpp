@@ -1,9 +1,11 @@
 #include "mpos/rt/pipeline.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
 #include "mpos/hal/clock.hpp"
+#include "mpos/rt/futex.hpp"
 #include "mpos/rt/loop_hooks.hpp"
 #include "mpos/rt/periodic_timer.hpp"
 
@@ -29,13 +31,15 @@ void RsiTagSource::add_channel(Channel c) {
     throw std::invalid_argument("RSI tag channel out of range");
   }
   channels_[count_++] = c;
+  mask_ |= std::uint64_t{1} << c.frame_index;
 }
 
 void RsiTagSource::poll(std::int64_t /*now_ns*/, SignalFrame& frame) noexcept {
-  RobotInput in;
-  if (!drain_to_latest(packets_, in)) {
+  if (!fresh_) {
     return;
   }
+  fresh_ = false;
+  const RobotInput& in = latest_;
   received_.store(received_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   for (std::size_t i = 0; i < count_; ++i) {
     const Channel& c = channels_[i];
@@ -60,7 +64,6 @@ Pipeline::Pipeline(const PipelineConfig& config, RobotLink& link, AcquisitionSta
       frames_(SignalFrame{}),
       commands_(config.ring_capacity),
       robot_samples_(config.ring_capacity),
-      to_acquisition_(config.ring_capacity),
       requests_(64),
       training_(config.training_ring_capacity),
       cycles_(config.cycle_ring_capacity),
@@ -68,7 +71,17 @@ Pipeline::Pipeline(const PipelineConfig& config, RobotLink& link, AcquisitionSta
       compute_events_(1024),
       model_(ActiveModel{}),
       command_view_(CorrectionCommand{}),
-      frame_view_(SignalFrame{}) {}
+      frame_view_(SignalFrame{}),
+      tag_frame_view_(SignalFrame{}) {}
+
+void Pipeline::use_rsi_tags(RsiTagSource& tags) {
+  if (running_) {
+    throw std::logic_error("RSI tags connected to a running pipeline");
+  }
+  tag_stage_.configure(acquisition_.count(), acquisition_.limits());
+  tag_stage_.add_source(&tags);
+  rsi_tags_ = &tags;
+}
 
 Pipeline::~Pipeline() { stop(); }
 
@@ -126,11 +139,25 @@ const RtReport& Pipeline::report(PipelineThread thread) const {
 
 CorrectionCommand Pipeline::last_command() noexcept { return command_view_.latest(); }
 
-SignalFrame Pipeline::last_frame() noexcept { return frame_view_.latest(); }
+SignalFrame Pipeline::last_frame() noexcept {
+  SignalFrame frame = frame_view_.latest();
+  if (rsi_tags_ != nullptr) {
+    const SignalFrame& tags = tag_frame_view_.latest();
+    const std::uint64_t mask = rsi_tags_->frame_mask();
+    for (std::size_t i = 0; i < frame.count; ++i) {
+      if (((mask >> i) & 1U) != 0) {
+        frame.values[static_cast<Eigen::Index>(i)] = tags.values[static_cast<Eigen::Index>(i)];
+        frame.state[i] = tags.state[i];
+        frame.sample_ns[i] = tags.sample_ns[i];
+      }
+    }
+  }
+  return frame;
+}
 
 std::uint64_t Pipeline::ring_drops() const noexcept {
-  return commands_.dropped() + robot_samples_.dropped() + to_acquisition_.dropped() +
-         requests_.dropped() + events_.dropped() + training_.dropped() + compute_events_.dropped();
+  return commands_.dropped() + robot_samples_.dropped() + requests_.dropped() + events_.dropped() +
+         training_.dropped() + compute_events_.dropped();
 }
 
 void Pipeline::event(RtEvent::Kind kind, std::uint64_t value, const char* detail) noexcept {
@@ -148,6 +175,20 @@ void Pipeline::wake_compute() noexcept {
   compute_woken_ = true;
 }
 
+bool Pipeline::wait_for_command(std::uint64_t number, std::int64_t deadline_ns) noexcept {
+  while (true) {
+    const std::uint32_t seen = command_word_.load(std::memory_order_acquire);
+    if (command_for_sample_.load(std::memory_order_acquire) >= number) {
+      return true;
+    }
+    const std::int64_t left = deadline_ns - monotonic_ns();
+    if (left <= 0) {
+      return false;
+    }
+    futex_wait_for(command_word_, seen, left);
+  }
+}
+
 void Pipeline::on_robot_packet(const RobotInput& in) noexcept {
   const PacketOutcome o = answerer_.on_packet(in, counters_);
   if (!o.answer) {
@@ -163,20 +204,43 @@ void Pipeline::on_robot_packet(const RobotInput& in) noexcept {
     e.detail = problem != nullptr ? problem : "";
     events_.try_push(e);
   }
+  // A packet that drives the loop goes to compute first, so its answer can carry the command
+  // computed from its own values (the books were settled by on_packet: `applied` is what the
+  // robot holds before this answer).
+  bool handed_on = false;
+  if (o.drives_loop && !o.repeat) {
+    RobotSample& sample = sample_;
+    sample.number = ++samples_sent_;
+    sample.input = in;
+    sample.link_session = answerer_.session();
+    sample.new_session = o.new_session;
+    sample.robot_lost = false;
+    sample.applied = answerer_.applied();
+    sample.link_fault = answerer_.fault();
+    sample.period_ready = answerer_.period_ready();
+    handed_on = robot_samples_.try_push(sample);
+    wake_compute();
+  }
   RobotOutput& out = out_;
   if (o.repeat) {
     // The same IPOC again: the same answer, so whichever copy the controller takes, it applies
     // that correction once.
     out = last_out_;
   } else {
-    drain_to_latest(commands_, latest_);
-    if (o.drives_loop) {
+    if (o.drives_loop && config_.answer_budget_ns > 0) {
+      const bool in_time =
+          handed_on && wait_for_command(samples_sent_, in.received_ns + config_.answer_budget_ns);
+      if (!in_time) {
+        compute_overruns_.fetch_add(1, std::memory_order_relaxed);
+      }
+    } else if (o.drives_loop) {
       const std::uint64_t made = commands_made_.load(std::memory_order_acquire);
       if (made == commands_seen_ && compute_woken_) {
         compute_overruns_.fetch_add(1, std::memory_order_relaxed);
       }
       commands_seen_ = made;
     }
+    drain_to_latest(commands_, latest_);
     answerer_.answer(in, o, latest_, out);
   }
   const bool sent = link_.reply(out);
@@ -207,22 +271,8 @@ void Pipeline::on_robot_packet(const RobotInput& in) noexcept {
     event(RtEvent::Kind::kResumed, in.ipoc, "the robot is back, in the same RSI session");
   }
   connected_.store(answerer_.connected(), std::memory_order_relaxed);
-  if (!o.drives_loop) {
-    return;  // answered with no new correction; it does not drive the loop
-  }
-  last_out_ = out;
-  RobotSample& sample = sample_;
-  sample.input = in;
-  sample.link_session = answerer_.session();
-  sample.new_session = o.new_session;
-  sample.robot_lost = false;
-  sample.applied = answerer_.applied();
-  sample.link_fault = answerer_.fault();
-  sample.period_ready = answerer_.period_ready();
-  robot_samples_.try_push(sample);
-  wake_compute();
-  if (forward_inputs_) {
-    to_acquisition_.try_push(in);
+  if (o.drives_loop) {
+    last_out_ = out;
   }
 }
 
@@ -285,7 +335,9 @@ void Pipeline::compute_loop() noexcept {
       break;
     }
     std::int64_t packet_ns = 0;
+    std::uint64_t newest_sample = 0;
     while (robot_samples_.try_pop(sample)) {
+      newest_sample = std::max(newest_sample, sample.number);
       if (sample.new_session || sample.robot_lost) {
         compute_.link_reset(sample.link_session, sample.robot_lost, sample.applied);
         request_flag = false;  // a new session's first raised flag is a new request
@@ -297,6 +349,9 @@ void Pipeline::compute_loop() noexcept {
       compute_.robot_input(sample.input,
                            RobotLinkState{sample.applied, sample.link_fault, sample.period_ready});
       packet_ns = sample.input.received_ns;
+      if (rsi_tags_ != nullptr) {
+        rsi_tags_->take(sample.input);
+      }
       if (config_.request_tag >= 0 && ((sample.input.tag_mask >> flag_tag) & 1U) != 0) {
         const bool high = sample.input.tags[flag_tag] >= 0.5;
         if (high != request_flag) {
@@ -309,10 +364,16 @@ void Pipeline::compute_loop() noexcept {
     while (requests_.try_pop(request)) {
       compute_.request(request);
     }
-    const SignalFrame& frame = frames_.latest();
+    const std::int64_t now = monotonic_ns();
+    const SignalFrame& frame = current_frame(now);
     const ActiveModel& model = model_.latest();
-    const CorrectionCommand& cmd = compute_.step(model, frame, monotonic_ns());
+    const CorrectionCommand& cmd = compute_.step(model, frame, now);
     commands_.try_push(cmd);
+    if (newest_sample != 0) {
+      command_for_sample_.store(newest_sample, std::memory_order_release);
+      command_word_.fetch_add(1, std::memory_order_release);
+      futex_wake_all(command_word_);
+    }
     report_changes(cmd, last_state, last_variant);
     if (const TrainingSample* row = compute_.training_sample()) {
       training_.try_push(*row);
@@ -324,6 +385,25 @@ void Pipeline::compute_loop() noexcept {
     }
   }
   notify_loop_exit("compute");
+}
+
+const SignalFrame& Pipeline::current_frame(std::int64_t now_ns) noexcept {
+  const SignalFrame& acquired = frames_.latest();
+  if (rsi_tags_ == nullptr) {
+    return acquired;
+  }
+  const SignalFrame& tags = tag_stage_.step(now_ns);
+  tag_frame_view_.publish(tags);
+  merged_ = acquired;
+  const std::uint64_t mask = rsi_tags_->frame_mask();
+  for (std::size_t i = 0; i < merged_.count; ++i) {
+    if (((mask >> i) & 1U) != 0) {
+      merged_.values[static_cast<Eigen::Index>(i)] = tags.values[static_cast<Eigen::Index>(i)];
+      merged_.state[i] = tags.state[i];
+      merged_.sample_ns[i] = tags.sample_ns[i];
+    }
+  }
+  return merged_;
 }
 
 void Pipeline::report_changes(const CorrectionCommand& cmd, LoopState& last_state,

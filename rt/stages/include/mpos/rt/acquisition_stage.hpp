@@ -31,6 +31,8 @@ class AcquisitionStage {
   // `count` signals; the sources must outlive the stage. Set up before the thread starts.
   void configure(std::uint32_t count, const std::array<SignalLimits, kMaxSignals>& limits);
   void add_source(SignalSource* source);  // at most kMaxSources
+  std::uint32_t count() const noexcept { return frame_.count; }
+  const std::array<SignalLimits, kMaxSignals>& limits() const noexcept { return limits_; }
   // The sources, in the order they were added (for status: each reports its own counts).
   std::size_t source_count() const noexcept { return source_count_; }
   const SignalSource& source(std::size_t i) const noexcept { return *sources_[i]; }

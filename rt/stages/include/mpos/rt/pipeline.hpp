@@ -4,14 +4,18 @@
 //
 //   acquisition (periodic) ── newest SignalFrame ─▶ compute (on each packet)  ── command ring ──▶
 //   RSI
-//        ▲                                            ▲      ▲                                  │
-//        └──── RobotInput ring (RSI tags) ─────────────┼──────┼──── RobotSample ring ───────────┘
-//                                                      │      └── model (triple buffer)
-//                                              request ring         ◀── non-RT side
+//                                                     ▲      ▲                                  │
+//                                                     │      └──── RobotSample ring ────────────┘
+//                                                     │            (the packet, its RSI tags)
+//                                              request ring, model (triple buffer) ◀── non-RT
 //
-// The RSI thread is clocked by the robot: it waits on the link and answers every packet at once
-// with the newest command. The compute thread is clocked by the robot too: each packet wakes it
-// (a futex, through std::atomic::wait), so exactly one command is ready for each next packet.
+// The RSI thread is clocked by the robot: on each packet it hands the packet to compute (a
+// futex, through std::atomic::wait) and waits, at most `answer_budget_ns` from the packet's
+// receipt, for the command computed from that packet; then it answers with it, or with the
+// newest command when compute did not make it in time (counted: compute_overruns). The RSI-tag
+// signals are judged in the compute thread from the packet that carries them, so an answer
+// reflects the sensor values of its own packet: no RSI → acquisition → compute hop, which cost
+// up to two cycles and an acquisition phase of dead time.
 // A compute thread on its own timer would beat against the controller's clock: the two drift
 // apart by some ppm, and every so often a packet would carry two increments or none.
 // Acquisition is periodic on its own timer, as the sensors are. Nothing here allocates, locks
@@ -47,10 +51,14 @@ struct PipelineConfig {
   // Index among the robot's input tags of the robot program's request flag (−1: none): a rising
   // edge starts positioning, a falling edge stops (the hand-back).
   int request_tag = -1;
+  // How long after a packet's receipt the RSI thread waits for the command computed from it
+  // (0: answer at once with the newest command, computed from the previous packet).
+  std::int64_t answer_budget_ns = 400'000;
 };
 
 // What the RSI thread tells the compute stage besides the packets themselves.
 struct RobotSample {
+  std::uint64_t number = 0;  // the RSI thread's count of samples handed on
   RobotInput input;
   std::uint64_t link_session = 0;
   bool new_session = false;
@@ -83,28 +91,36 @@ struct RtEvent {
   const char* detail = "";  // a static string (never freed)
 };
 
-// Reads the robot's input tags from the RSI thread's packets: a signal source for acquisition.
+// Reads the robot's input tags from the packet the compute thread is handling: a signal
+// source the pipeline polls in the compute thread (Pipeline::use_rsi_tags), not in acquisition.
 class RsiTagSource final : public SignalSource {
  public:
   struct Channel {
     std::size_t tag;          // index among the configured input tags
     std::size_t frame_index;  // slot in the SignalFrame
   };
-  explicit RsiTagSource(SpscRing<RobotInput>& packets) : packets_(packets) {}
   void add_channel(Channel c);  // before start
   std::string_view kind() const noexcept override { return "rsi"; }
+  // The packet whose tags the next poll writes (the compute thread, each robot sample).
+  void take(const RobotInput& in) noexcept {
+    latest_ = in;
+    fresh_ = true;
+  }
   void poll(std::int64_t now_ns, SignalFrame& frame) noexcept override;
-  // received: robot packets it took the tags of, the newest at each poll (the RSI link counts
-  // the malformed and lost ones).
+  // received: robot packets it took the tags of (the RSI link counts the malformed and lost ones).
   SourceCounters source_counters() const noexcept override {
     return {received_.load(std::memory_order_relaxed), 0, 0, 0, 0};
   }
+  // The frame slots it writes, one bit each.
+  std::uint64_t frame_mask() const noexcept { return mask_; }
 
  private:
-  SpscRing<RobotInput>& packets_;
+  RobotInput latest_;
+  bool fresh_ = false;
   std::atomic<std::uint64_t> received_{0};
   std::array<Channel, kMaxSignals> channels_{};
   std::size_t count_ = 0;
+  std::uint64_t mask_ = 0;
 };
 
 // The threads of a pipeline, to ask for one's RT set-up report.
@@ -122,12 +138,10 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   Pipeline& operator=(const Pipeline&) = delete;
   ~Pipeline();
 
-  // For an RsiTagSource: the packets the RSI thread forwards (only once this was called, so an
-  // unread ring never fills up). Connect before start().
-  SpscRing<RobotInput>& robot_inputs() noexcept {
-    forward_inputs_ = true;
-    return to_acquisition_;
-  }
+  // The RSI-tag signals, judged in the compute thread with the same limits as the acquisition
+  // stage's (configure that first). Connect before start().
+  void use_rsi_tags(RsiTagSource& tags);
+  const RsiTagSource* rsi_tags() const noexcept { return rsi_tags_; }
 
   // Starts the threads (acquisition, compute, RSI). Throws RtSetupError when a thread's
   // settings require RT and a step failed; the reports are in reports().
@@ -155,8 +169,11 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
 
   const LinkCounters& link_counters() const noexcept { return counters_; }
   CorrectionCommand last_command() noexcept;  // newest command the compute stage produced
-  SignalFrame last_frame() noexcept;          // newest frame the acquisition stage produced
-  // Packets answered with the previous packet's command because compute had not finished.
+  // The newest signal values: the acquisition stage's frame, with the RSI-tag signals from the
+  // newest packet the compute thread judged.
+  SignalFrame last_frame() noexcept;
+  // Packets answered with an older command because compute had not finished the command of the
+  // packet itself within the answer budget (or, with a budget of 0, the previous packet's).
   std::uint64_t compute_overruns() const noexcept { return compute_overruns_.load(); }
   std::uint64_t acquisition_overruns() const noexcept { return acquisition_overruns_.load(); }
   // Values a consumer wanted and never got because its ring was full: robot samples the compute
@@ -177,6 +194,10 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   void rsi_loop() noexcept;
   void on_robot_packet(const RobotInput& in) noexcept;
   void wake_compute() noexcept;
+  // The RSI thread: waits for the command of sample `number`, until `deadline_ns`.
+  bool wait_for_command(std::uint64_t number, std::int64_t deadline_ns) noexcept;
+  // The compute thread: the frame to step on (acquisition's, with the RSI tags of this packet).
+  const SignalFrame& current_frame(std::int64_t now_ns) noexcept;
   void compute_loop() noexcept;
   void acquisition_loop() noexcept;
   void event(RtEvent::Kind kind, std::uint64_t value, const char* detail) noexcept;
@@ -193,7 +214,6 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   TripleBuffer<SignalFrame> frames_;              // acquisition → compute (the newest frame)
   SpscRing<CorrectionCommand> commands_;          // compute → RSI
   SpscRing<RobotSample> robot_samples_;           // RSI → compute
-  SpscRing<RobotInput> to_acquisition_;           // RSI → acquisition (input tags)
   SpscRing<ControlRequest> requests_;             // non-RT → compute
   SpscRing<TrainingSample> training_;             // compute → non-RT (the training trace)
   SpscRing<CycleSample> cycles_;                  // RSI → non-RT (telemetry)
@@ -202,6 +222,10 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   TripleBuffer<ActiveModel> model_;               // non-RT → compute
   TripleBuffer<CorrectionCommand> command_view_;  // compute → non-RT
   TripleBuffer<SignalFrame> frame_view_;          // acquisition → non-RT
+  TripleBuffer<SignalFrame> tag_frame_view_;      // compute → non-RT (the RSI-tag signals)
+  AcquisitionStage tag_stage_;                    // compute: judges the RSI-tag signals
+  RsiTagSource* rsi_tags_ = nullptr;
+  SignalFrame merged_;  // compute's scratch: the frame it steps on
 
   LatencyStats answer_latency_;
   LatencyStats compute_latency_;
@@ -212,8 +236,12 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> compute_wake_{0};   // RSI → compute: one increment per packet
   std::atomic<std::uint64_t> commands_made_{0};  // compute → RSI: for the overrun count
+  // compute → RSI: the number of the newest robot sample a command was computed from, and a
+  // word bumped with it for the RSI thread's bounded wait.
+  alignas(kCacheLine) std::atomic<std::uint64_t> command_for_sample_{0};
+  std::atomic<std::uint32_t> command_word_{0};
+  std::uint64_t samples_sent_ = 0;  // RSI thread
   bool running_ = false;
-  bool forward_inputs_ = false;
   // The RSI thread's scratch (too big for its stack frame each packet).
   CycleSample cycle_;
   RobotSample sample_;
