@@ -61,8 +61,8 @@ fi
 kt_log "making the assets for $release ($image_pkg $version) in $dir"
 work=$(mktemp -d "$(kt_cache_root)/.make-$release.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-chmod 755 "$work" # apt-get download writes as its _apt user where it can
-(cd "$work" && apt-get download -q "$image_pkg=$version" >&2) ||
+# As root apt downloads as its _apt user, who may not reach a cache under root's home.
+(cd "$work" && apt-get download -q -o APT::Sandbox::User=root "$image_pkg=$version" >&2) ||
   kt_die "apt-get download $image_pkg=$version failed"
 dpkg-deb -x "$work"/"$image_pkg"_*.deb "$work/image"
 mkdir -p "$work/out/modules/lib/modules/$release"
