@@ -57,6 +57,9 @@ setup_configfs() {
   modprobe configfs && mount -t configfs configfs /sys/kernel/config
 }
 
+# Debian's busybox ash runs its own applets before PATH: iproute2's ip only by its path.
+ip() { /usr/bin/ip "$@"; }
+
 setup_can() {
   modprobe can-raw && modprobe vcan &&
     ip link add dev vcan0 type vcan && ip link set vcan0 up &&
@@ -103,6 +106,7 @@ echo "MPOS-KERNEL-ENV: MPOS_GPIO_CHIP=${MPOS_GPIO_CHIP:-} MPOS_GPIO_SIM_DIR=${MP
 
 if grep -qw mpos.shell /proc/cmdline; then
   echo "MPOS-KERNEL-SHELL: tests are in /mpos/tests.list; exit the shell to power off"
+  echo "MPOS-KERNEL-SHELL: busybox applets win over PATH here: iproute2 is /usr/bin/ip"
   cd "$(cat /mpos/workdir)" && setsid cttyhack sh
   poweroff -f
 fi

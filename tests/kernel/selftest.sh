@@ -50,6 +50,16 @@ can_round_trip() {
   esac
 }
 
+# vcan1 carries CAN FD frames only with the FD MTU (72); iproute2 (by path: ash prefers its
+# own ip applet) shows the link's MTU and type.
+check_can_fd_link() {
+  link=$(/usr/bin/ip -details link show vcan1 | tr -s ' \n' ' ')
+  case "$link" in
+    *"mtu 72 "*"vcan"*) pass "vcan1 is up as CAN FD: $link" ;;
+    *) fail "vcan1 is not a vcan with mtu 72: $link" ;;
+  esac
+}
+
 check_gpio_names() {
   info=$(gpioinfo "$MPOS_GPIO_CHIP")
   echo "$info"
@@ -119,6 +129,7 @@ check_v4l2_capture() {
 
 check_realtime
 can_round_trip vcan0 '123#DEADBEEF' '123 [4] DE AD BE EF'
+check_can_fd_link
 can_round_trip vcan1 '456##1.00112233445566778899AABB' \
   '456 [12] 00 11 22 33 44 55 66 77 88 99 AA BB'
 check_gpio_names
