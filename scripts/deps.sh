@@ -9,6 +9,8 @@ packages=(
   libyaml-cpp-dev libpugixml-dev libtinyxml2-dev libboost-dev
   cyclonedds-dev cyclonedds-tools
   python3-matplotlib python3-numpy
+  # The kernel test tier (tests/kernel/); it installs the kernel's headers and source itself.
+  qemu-system-x86 busybox-static kmod can-utils gpiod v4l-utils cpio iproute2
 )
 missing=()
 for p in "${packages[@]}"; do

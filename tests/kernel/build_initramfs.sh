@@ -76,8 +76,9 @@ for helper in "${helpers[@]}"; do
   copy_closure "$path"
 done
 busybox=$(command -v busybox)
-is_elf "$busybox" && ! ldd "$busybox" >/dev/null 2>&1 ||
+if ! is_elf "$busybox" || ldd "$busybox" >/dev/null 2>&1; then
   kt_die "$busybox is not a static busybox (apt-get install busybox-static)"
+fi
 cp "$busybox" "$root/usr/bin/busybox"
 for applet in $(busybox --list); do
   [ -e "$root/usr/bin/$applet" ] || ln -s busybox "$root/usr/bin/$applet"

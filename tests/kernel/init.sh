@@ -80,7 +80,8 @@ setup_gpio_sim() {
   echo 1 >"$sim/live" || return 1
   chip=$(cat "$sim/bank0/chip_name")
   export MPOS_GPIO_CHIP="/dev/$chip"
-  export MPOS_GPIO_SIM_DIR="/sys/devices/platform/$(cat "$sim/dev_name")/$chip"
+  device=$(cat "$sim/dev_name")
+  export MPOS_GPIO_SIM_DIR="/sys/devices/platform/$device/$chip"
   wait_for "$MPOS_GPIO_CHIP" && wait_for "$MPOS_GPIO_SIM_DIR/sim_gpio0/value"
 }
 

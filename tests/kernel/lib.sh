@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared by the kernel tier's host scripts (source it): errors, stage timing, which kernel, and
 # where its cached assets live. Bash only.
 

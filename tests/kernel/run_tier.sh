@@ -12,7 +12,7 @@
 # seconds, on top of the tests' own limits; MPOS_KERNEL_TESTS names another test list.
 set -euo pipefail
 source "$(dirname "$0")/lib.sh"
-[ $# -ge 1 ] && [ $# -le 2 ] || kt_die "usage: run_tier.sh BUILD-DIR [--shell]"
+if [ $# -lt 1 ] || [ $# -gt 2 ]; then kt_die "usage: run_tier.sh BUILD-DIR [--shell]"; fi
 [ -d "$1" ] || kt_die "build dir $1 does not exist"
 build=$(cd "$1" && pwd)
 shell=0
