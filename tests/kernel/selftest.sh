@@ -94,6 +94,32 @@ check_gpio_input() {
   echo pull-down >"$MPOS_GPIO_SIM_DIR/sim_gpio$offset/pull"
 }
 
+# Edge events come from gpio-sim's interrupts, the irq_sim copy built into gpio-sim.ko: a
+# rising pull on mpos-request must reach gpiomon. The pull is toggled until gpiomon, started
+# first, has its event (it may not have requested the line at the first toggle).
+check_gpio_edge() {
+  offset=$(offset_of mpos-request)
+  pull=$MPOS_GPIO_SIM_DIR/sim_gpio$offset/pull
+  events=/tmp/gpiomon-events
+  echo pull-down >"$pull"
+  gpiomon --num-events=1 --rising-edge "$MPOS_GPIO_CHIP" "$offset" >"$events" 2>&1 &
+  monitor=$!
+  toggles=0
+  while kill -0 "$monitor" 2>/dev/null && [ $toggles -lt 50 ]; do
+    sleep 0.1
+    echo pull-up >"$pull"
+    echo pull-down >"$pull"
+    toggles=$((toggles + 1))
+  done
+  kill "$monitor" 2>/dev/null
+  wait "$monitor" 2>/dev/null
+  got=$(cat "$events")
+  case "$got" in
+    *"RISING EDGE"*"offset: $offset"*) pass "mpos-request: gpiomon saw '$got'" ;;
+    *) fail "mpos-request: $toggles rising pulls, gpiomon saw '$got'" ;;
+  esac
+}
+
 value_is() { [ "$(cat "$1")" = "$2" ]; }
 
 # An output the driver sets shows in the simulator's value while the line is held.
@@ -134,6 +160,7 @@ can_round_trip vcan1 '456##1.00112233445566778899AABB' \
   '456 [12] 00 11 22 33 44 55 66 77 88 99 AA BB'
 check_gpio_names
 check_gpio_input
+check_gpio_edge
 check_gpio_output
 check_v4l2_capture
 echo "selftest: $failures failed"
