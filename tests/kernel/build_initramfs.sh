@@ -18,6 +18,8 @@ assets=$1
 build=$(cd "$2" && pwd)
 manifest=$3
 out=$4
+[ -f "$manifest" ] || kt_die "test list $manifest does not exist"
+[ -d "$assets/modules/lib/modules" ] || kt_die "$assets has no modules/lib/modules (fetch_assets.sh)"
 source_tree=$(cd "$kt_dir/../.." && pwd)
 default_limit=${MPOS_KERNEL_TEST_TIMEOUT:-300}
 helpers=(ip cansend candump cangen gpiodetect gpioinfo gpioget gpioset gpiofind gpiomon v4l2-ctl)
@@ -26,6 +28,42 @@ root=$(mktemp -d)
 trap 'rm -rf "$root"' EXIT
 mkdir -p "$root"/usr/{bin,sbin,lib,lib64} "$root"/{dev,proc,sys,tmp,run,etc,root,mpos}
 for d in bin sbin lib lib64; do ln -s "usr/$d" "$root/$d"; done
+
+# The tests, read first so a bad line stops the build at once: /mpos/tests.list holds
+# NAME TAB LIMIT TAB COMMAND, with the program's image path.
+programs=()
+line_number=0
+declare -A seen=()
+while IFS= read -r line || [ -n "$line" ]; do
+  line_number=$((line_number + 1))
+  line=${line%%#*}
+  read -r name rest <<<"$line" || true
+  [ -n "${name:-}" ] || continue
+  where="$manifest:$line_number"
+  [[ $name =~ ^[A-Za-z0-9_.-]+$ ]] || kt_die "$where: test name '$name' is not [A-Za-z0-9_.-]+"
+  [ -z "${seen[$name]:-}" ] || kt_die "$where: test $name is listed twice"
+  seen[$name]=1
+  limit=$default_limit
+  if [[ $rest == timeout=* ]]; then
+    read -r limit rest <<<"$rest"
+    limit=${limit#timeout=}
+    [[ $limit =~ ^[1-9][0-9]*$ ]] || kt_die "$where: timeout '$limit' is not whole seconds"
+  fi
+  read -r program args <<<"$rest" || true
+  [ -n "${program:-}" ] || kt_die "$where: test $name has no program"
+  case "$program" in
+    /*) kt_die "$where: program $program must be relative to the build dir (or @src/...)" ;;
+    @src/*) path=$source_tree/${program#@src/} ;;
+    *) path=$build/$program ;;
+  esac
+  if [ -f "$path" ]; then
+    programs+=("$path")
+  else
+    kt_log "warning: test $name: $path does not exist in this build; it will FAIL"
+  fi
+  printf '%s\t%s\t%s\n' "$name" "$limit" "$path${args:+ $args}" >>"$root/mpos/tests.list"
+done <"$manifest"
+[ -s "$root/mpos/tests.list" ] || kt_die "$manifest lists no test"
 
 # copy_in HOST-PATH: copies a file to the same path in the image, following symlinks.
 copy_in() {
@@ -88,40 +126,10 @@ echo 'root:x:0:0:root:/root:/bin/sh' >"$root/etc/passwd"
 echo 'root:x:0:' >"$root/etc/group"
 cp "$kt_dir/init.sh" "$root/init"
 chmod 755 "$root/init"
+for program in ${programs[@]+"${programs[@]}"}; do
+  add_program "$program"
+done
 
-# The tests: /mpos/tests.list holds NAME TAB LIMIT TAB COMMAND, with the program's image path.
-line_number=0
-declare -A seen=()
-while IFS= read -r line || [ -n "$line" ]; do
-  line_number=$((line_number + 1))
-  line=${line%%#*}
-  read -r name rest <<<"$line" || true
-  [ -n "${name:-}" ] || continue
-  where="$manifest:$line_number"
-  [[ $name =~ ^[A-Za-z0-9_.-]+$ ]] || kt_die "$where: test name '$name' is not [A-Za-z0-9_.-]+"
-  [ -z "${seen[$name]:-}" ] || kt_die "$where: test $name is listed twice"
-  seen[$name]=1
-  limit=$default_limit
-  if [[ $rest == timeout=* ]]; then
-    read -r limit rest <<<"$rest"
-    limit=${limit#timeout=}
-    [[ $limit =~ ^[1-9][0-9]*$ ]] || kt_die "$where: timeout '$limit' is not whole seconds"
-  fi
-  read -r program args <<<"$rest" || true
-  [ -n "${program:-}" ] || kt_die "$where: test $name has no program"
-  case "$program" in
-    /*) kt_die "$where: program $program must be relative to the build dir (or @src/...)" ;;
-    @src/*) path=$source_tree/${program#@src/} ;;
-    *) path=$build/$program ;;
-  esac
-  if [ -f "$path" ]; then
-    add_program "$path"
-  else
-    kt_log "warning: test $name: $path does not exist in this build; it will FAIL"
-  fi
-  printf '%s\t%s\t%s\n' "$name" "$limit" "$path${args:+ $args}" >>"$root/mpos/tests.list"
-done <"$manifest"
-[ -s "$root/mpos/tests.list" ] || kt_die "$manifest lists no test"
 mkdir -p "$root$build"
 echo "$build" >"$root/mpos/workdir"
 
