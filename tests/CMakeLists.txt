@@ -13,6 +13,11 @@ mpos_add_process_test(NAME example_traces_are_reproducible
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_examples_reproducible.sh
           $<TARGET_FILE:mpos-tracegen> ${PROJECT_SOURCE_DIR})
 
+# The kernel tier's initramfs builder, on the host. The tier itself boots a VM:
+# tests/kernel/run_tier.sh runs it, not ctest.
+mpos_add_process_test(NAME kernel_tier_initramfs_builder TIMEOUT 120
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kernel/test_build_initramfs.sh)
+
 # Counts heap calls on the RT threads; it replaces malloc, so not under the sanitizers.
 if(NOT MPOS_SANITIZE AND NOT MPOS_TSAN)
   mpos_add_gtest(rt_no_heap_tests rt/test_no_heap_in_rt_loop.cpp
