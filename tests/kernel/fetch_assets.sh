@@ -28,6 +28,10 @@ for cmd in "${tool_commands[@]}"; do
 done
 [ ${#missing_tools[@]} -eq 0 ] || apt_install "${tool_packages[@]}"
 
+# A machine whose apt lists were never fetched knows no kernel packages yet.
+if [ -z "$(kt_package_version linux-image-rt-amd64)" ] && [ "$(id -u)" -eq 0 ]; then
+  apt-get update -q >&2
+fi
 release=$(kt_kernel_release)
 series=$(echo "$release" | cut -d. -f1,2)
 image_pkg=linux-image-$release
