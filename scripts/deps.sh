@@ -11,6 +11,8 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libgpiod-dev
   python3-matplotlib python3-numpy
+  # The kernel test tier (tests/kernel/); it installs the kernel's headers and source itself.
+  qemu-system-x86 busybox-static kmod can-utils gpiod v4l-utils cpio iproute2
 )
 missing=()
 for p in "${packages[@]}"; do
