@@ -62,7 +62,7 @@ ip() { /usr/bin/ip "$@"; }
 
 setup_can() {
   modprobe can-raw && modprobe vcan &&
-    ip link add dev vcan0 type vcan && ip link set vcan0 up &&
+    ip link add dev vcan0 type vcan && ip link set vcan0 mtu 16 && ip link set vcan0 up &&
     ip link add dev vcan1 type vcan && ip link set vcan1 mtu 72 && ip link set vcan1 up
 }
 

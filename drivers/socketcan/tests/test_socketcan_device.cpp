@@ -200,6 +200,9 @@ TEST(SocketCanDevice, AMissingInterfaceIsADeviceErrorNamingIt) {
   }
 }
 
+// The socket's receive queue holds a few hundred frames; what it cannot take the kernel drops
+// and counts, and the count rides on the next frame it does queue (SO_RXQ_OVFL). Sent in bursts
+// below the device's backlog (netdev_max_backlog, 1000), so every loss is the socket's.
 TEST(SocketCanDevice, EveryFrameSentIsEitherReceivedOrCountedLost) {
   REQUIRE_KERNEL_TIER("vcan0");
   auto source = source_on("vcan0", test::three_sensor_config());
@@ -208,16 +211,24 @@ TEST(SocketCanDevice, EveryFrameSentIsEitherReceivedOrCountedLost) {
   ASSERT_TRUE(tx.opened) << tx.problem;
   const CanSignalLayout d1 = test::distance_u16(0);
   std::uint64_t sent = 0;
-  for (int i = 0; i < 5000; ++i) {
-    sent += tx.port.write(test::frame_with(d1, 20.0 + (i % 100) * 0.01)) == 0 ? 1U : 0U;
+  for (int burst = 0; burst < 20; ++burst) {
+    for (int i = 0; i < 100; ++i) {
+      sent += tx.port.write(test::frame_with(d1, 20.0 + (i % 100) * 0.01)) == 0 ? 1U : 0U;
+    }
+    usleep(2000);  // the softirq delivers the burst
   }
   SignalFrame frame = empty_frame(3);
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < 20; ++i) {
     source->poll(now_ns(), frame);
   }
+  ASSERT_EQ(tx.port.write(test::frame_with(d1, 21.0)), 0);  // carries the drop count
+  ++sent;
+  usleep(2000);
+  source->poll(now_ns(), frame);
   const SourceCounters k = source->source_counters();
+  EXPECT_GT(k.lost, 0U) << "2000 frames unread should overflow the socket's queue";
   EXPECT_EQ(k.received + k.lost, sent) << "received " << k.received << " lost " << k.lost;
-  std::printf("sent %llu frames without reading: %llu received, %llu dropped by the kernel\n",
+  std::printf("sent %llu frames, read late: %llu received, %llu dropped by the kernel\n",
               static_cast<unsigned long long>(sent), static_cast<unsigned long long>(k.received),
               static_cast<unsigned long long>(k.lost));
 }

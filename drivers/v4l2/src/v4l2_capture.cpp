@@ -8,6 +8,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -288,9 +289,12 @@ FrameStatus V4l2Capture::dequeue(cv::Mat& gray, FrameInfo& info, DeviceProblem& 
   } else {
     info.sequence = buf.sequence;
     monotonic_ = (buf.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
-    info.capture_ns = monotonic_ ? static_cast<std::int64_t>(buf.timestamp.tv_sec) * 1'000'000'000 +
-                                       static_cast<std::int64_t>(buf.timestamp.tv_usec) * 1000
-                                 : monotonic_ns();
+    const std::int64_t dequeued = monotonic_ns();
+    const std::int64_t stamped = static_cast<std::int64_t>(buf.timestamp.tv_sec) * 1'000'000'000 +
+                                 static_cast<std::int64_t>(buf.timestamp.tv_usec) * 1000;
+    // A stamp after the dequeue cannot be a capture time: vivid stamps frames on its own
+    // schedule, ahead of real time on a slow (emulated) machine. The dequeue time bounds it.
+    info.capture_ns = monotonic_ ? std::min(stamped, dequeued) : dequeued;
   }
   // Back to the driver at once: the image is copied out.
   if (xioctl(fd_, VIDIOC_QBUF, &buf) < 0) {

@@ -78,7 +78,7 @@ class VividTest : public ::testing::Test {
     c.format = PixelFormat::kYuyv;
     c.width = kWidth;
     c.height = kHeight;
-    c.fps = 30.0;
+    c.fps = 25.0;  // vivid's webcam input at 640x480 (S_PARM answers 25 for 30)
     c.buffers = 4;
     c.frame_timeout_ms = 300;
     return c;
@@ -206,7 +206,7 @@ TEST_F(VividTest, DetectsAStoppedStreamDropsAndFlaggedFrames) {
   set("Percentage of Dropped Buffers", 0);
   const std::uint64_t processed = source.counters().processed.load();
   ASSERT_TRUE(test::wait_for([&] { return source.counters().processed.load() > processed + 2; }));
-  EXPECT_GE(source.counters().dropped.load(), 10U);  // 2 timeouts of 300 ms at 30 fps
+  EXPECT_GE(source.counters().dropped.load(), 10U);  // 2 timeouts of 300 ms at 25 fps
   // A buffer the driver flags with V4L2_BUF_FLAG_ERROR is skipped and counted.
   press_button(fd_, device_, "Inject V4L2_BUF_FLAG_ERROR");
   ASSERT_TRUE(test::wait_for([&] { return source.counters().bad_frames.load() >= 1; }));
