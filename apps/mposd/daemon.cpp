@@ -77,6 +77,7 @@ Daemon::Daemon(config::DaemonConfig cfg)
   proc.lock_memory = cfg_.rt.lock_memory;
   proc.hold_cpu_dma_latency = cfg_.rt.cpu_dma_latency;
   proc.require_rt = cfg_.rt.require_rt;
+  proc.check_kernel = true;  // with require_rt, a kernel that is not PREEMPT_RT stops start-up
   process_report_ = rt::prepare_process(proc);
   std::cerr << "mposd: real-time set-up:\n" << process_report_.to_string();
 

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <future>
 #include <memory>
+#include <fstream>
 #include <mutex>
 #include <system_error>
 #include <utility>
@@ -48,6 +49,21 @@ RtStep lock_memory() {
            " bytes; raise it (systemd: LimitMEMLOCK=infinity) or grant CAP_IPC_LOCK";
   }
   return step(RtStepKind::lock_memory, "mlockall(MCL_CURRENT|MCL_FUTURE)", err, hint);
+}
+
+// A PREEMPT_RT kernel says so in /sys/kernel/realtime; on any other, scheduling latency has
+// no bound worth the name (milliseconds seen on a development VM), whatever the priorities.
+RtStep check_realtime_kernel(const char* path) {
+  const std::string what = std::string("PREEMPT_RT kernel (") + path + " = 1)";
+  std::ifstream in(path);
+  std::string value;
+  if (in >> value && value == "1") {
+    return step(RtStepKind::realtime_kernel, what, 0);
+  }
+  RtStep s{RtStepKind::realtime_kernel, what, false, {}};
+  s.detail = (in ? "it reads " + value : std::string("it does not exist")) +
+             ": not a real-time kernel, latency is not bounded (Debian: linux-image-rt-amd64)";
+  return s;
 }
 
 // The request lasts as long as the descriptor is open, so it is never closed.
@@ -236,6 +252,9 @@ RtSetupError::RtSetupError(RtReport report)
 
 RtReport prepare_process(const RtProcessSettings& settings) {
   RtReport report;
+  if (settings.check_kernel) {
+    report.steps.push_back(check_realtime_kernel("/sys/kernel/realtime"));
+  }
   if (settings.lock_memory) {
     report.steps.push_back(lock_memory());
   }

@@ -357,6 +357,20 @@ TEST(PrepareProcess, LocksMemoryExactlyWhenItSaysSo) {
   EXPECT_EQ(mismatch, "");
 }
 
+TEST(PrepareProcess, ReportsWhetherTheKernelIsPreemptRt) {
+  const RtReport report = prepare_process({false, false, false, true});
+  const RtStep* s = report.find(RtStepKind::realtime_kernel);
+  ASSERT_NE(s, nullptr);
+  std::ifstream in("/sys/kernel/realtime");
+  std::string value;
+  const bool rt = static_cast<bool>(in >> value) && value == "1";
+  EXPECT_EQ(s->ok, rt) << report.to_string();
+  if (!rt) {
+    EXPECT_NE(s->detail.find("not a real-time kernel"), std::string::npos) << s->detail;
+    EXPECT_THROW(prepare_process({false, false, true, true}), RtSetupError);
+  }
+}
+
 TEST(PrepareProcess, DoesNothingWhenNothingIsAsked) {
   const RtReport report = prepare_process({});
   EXPECT_TRUE(report.steps.empty());

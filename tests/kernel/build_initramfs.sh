@@ -61,6 +61,18 @@ while IFS= read -r line || [ -n "$line" ]; do
   else
     kt_log "warning: test $name: $path does not exist in this build; it will FAIL"
   fi
+  # An argument @build/PATH names another program of the build the test runs (mposd for a
+  # script, say): it goes into the image too, and the test gets its path.
+  words=()
+  for word in ${args:-}; do
+    if [[ $word == @build/* ]]; then
+      word=$build/${word#@build/}
+      [ -f "$word" ] && programs+=("$word") ||
+        kt_log "warning: test $name: $word does not exist in this build; it will FAIL"
+    fi
+    words+=("$word")
+  done
+  args=${words[*]:-}
   printf '%s\t%s\t%s\n' "$name" "$limit" "$path${args:+ $args}" >>"$root/mpos/tests.list"
 done <"$manifest"
 [ -s "$root/mpos/tests.list" ] || kt_die "$manifest lists no test"

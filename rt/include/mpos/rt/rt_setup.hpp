@@ -34,9 +34,11 @@ struct RtProcessSettings {
   bool lock_memory = false;           // mlockall(MCL_CURRENT | MCL_FUTURE)
   bool hold_cpu_dma_latency = false;  // write 0 to /dev/cpu_dma_latency and keep it open
   bool require_rt = false;            // a failed step throws RtSetupError
+  bool check_kernel = false;          // report whether the kernel is PREEMPT_RT (a step)
 };
 
 enum class RtStepKind {
+  realtime_kernel,  // /sys/kernel/realtime reads 1 (PREEMPT_RT)
   lock_memory,
   cpu_dma_latency,
   thread_name,
