@@ -2,7 +2,7 @@
 # Everything CI checks (what .ci/run calls): sets up, builds with warnings as errors, runs every
 # test, lints, builds and runs the unit, codec, telemetry and pipeline tests again under
 # AddressSanitizer + UndefinedBehaviorSanitizer and the RT core under ThreadSanitizer, replays
-# and fuzzes the RSI parser. Prints each stage's seconds at the end.
+# runs the drivers on a PREEMPT_RT kernel in qemu, and fuzzes the RSI parser. Prints each stage's seconds at the end.
 #
 # Caches live outside the tree, so a clean clone on the same machine reuses them: ccache
 # (~/.cache/ccache) for every compiler call and ~/.cache/mpos/clang-tidy for clean clang-tidy
@@ -44,6 +44,12 @@ bash scripts/build.sh build "${common[@]}"
 stage "tests"
 (cd build && ctest -j "$(nproc)" --output-on-failure --timeout 300)
 
+stage "kernel tier: the drivers on Debian's PREEMPT_RT kernel under qemu"
+# vcan, gpio-sim and vivid in a VM (tests/kernel/README.md); its kernel and modules are cached
+# in ~/.cache/mpos/kernel, so a second run takes seconds.
+bash tests/kernel/run_tier.sh build
+kernel_tests=$(grep -c '^[A-Za-z0-9]' tests/kernel/tests.list)
+
 stage "lint (clang-format, clang-tidy)"
 bash scripts/lint.sh build
 
@@ -75,5 +81,5 @@ count_gtest() { "$1" --gtest_list_tests | grep -c '^  '; }
 plain=$(count_ctest build)
 asan=$(count_ctest build-asan)
 tsan=$(($(count_gtest build-tsan/bin/rt_tests) + $(count_gtest build-tsan/bin/rt_stage_tests)))
-echo "mpos: $((plain + asan + tsan + 1)) passed, 0 failed ($plain tests, $asan again under" \
-  "ASan+UBSan, $tsan under TSan, 1 fuzz run)"
+echo "mpos: $((plain + kernel_tests + asan + tsan + 1)) passed, 0 failed ($plain tests," \
+  "$kernel_tests in the PREEMPT_RT VM, $asan again under ASan+UBSan, $tsan under TSan, 1 fuzz run)"
