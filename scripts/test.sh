@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Everything CI checks (what .ci/run calls): sets up, builds with warnings as errors, runs every
-# test, lints, builds and runs the unit, codec, telemetry and pipeline tests again under
-# AddressSanitizer + UndefinedBehaviorSanitizer and the RT core under ThreadSanitizer, replays
-# runs the drivers on a PREEMPT_RT kernel in qemu, and fuzzes the RSI parser. Prints each stage's seconds at the end.
+# test, runs the drivers' device tests on Debian's PREEMPT_RT kernel in qemu, lints, builds and
+# runs the unit, codec, telemetry and pipeline tests again under AddressSanitizer +
+# UndefinedBehaviorSanitizer and the RT core under ThreadSanitizer, and fuzzes the RSI parser.
+# Prints each stage's seconds at the end.
 #
 # Caches live outside the tree, so a clean clone on the same machine reuses them: ccache
 # (~/.cache/ccache) for every compiler call and ~/.cache/mpos/clang-tidy for clean clang-tidy
