@@ -121,6 +121,22 @@ const ModelJacobian* ComputeStage::select_jacobian(const ActiveModel& model, boo
   return &variant->jacobian;
 }
 
+bool ComputeStage::in_tolerance(const ActiveModel& model) const noexcept {
+  const bool judged = cmd_.state == LoopState::kPositioning || cmd_.state == LoopState::kTracking ||
+                      cmd_.state == LoopState::kDone;
+  if (!judged || model.version == 0) {
+    return false;
+  }
+  for (std::uint32_t j = 0; j < model.dofs; ++j) {
+    const double tol =
+        is_rotational(model.dof[j]) ? model.params.tolerance_deg : model.params.tolerance_mm;
+    if (!(std::abs(cmd_.delta_r[static_cast<Eigen::Index>(model.dof[j])]) < tol)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool ComputeStage::converged(const ActiveModel& model) noexcept {
   // The mean of Δr over the hold time, not every single sample, must be within tolerance: a
   // sensor's noise alone puts single samples outside 0.01 mm now and then, and the robot's

@@ -72,7 +72,38 @@ Pipeline::Pipeline(const PipelineConfig& config, RobotLink& link, AcquisitionSta
       model_(ActiveModel{}),
       command_view_(CorrectionCommand{}),
       frame_view_(SignalFrame{}),
-      tag_frame_view_(SignalFrame{}) {}
+      tag_frame_view_(SignalFrame{}),
+      rsi_handshake_(config.request_tag) {}
+
+void Pipeline::use_handshake(DigitalIo& io) {
+  if (running_) {
+    throw std::logic_error("handshake connected to a running pipeline");
+  }
+  if (config_.request_tag >= 0) {
+    throw std::invalid_argument("one handshake at a time: a request tag is configured");
+  }
+  handshake_ = &io;
+}
+
+void Pipeline::take_request(DigitalIo& io, bool& request_flag) noexcept {
+  LineLevel level;
+  if (!io.has(HandshakeLine::kRequest) || !io.read(HandshakeLine::kRequest, level)) {
+    return;  // not configured, or not readable now: the last known level stands
+  }
+  if (level.high != request_flag) {
+    compute_.request(level.high ? LoopRequest::kPosition : LoopRequest::kStop);
+  }
+  request_flag = level.high;
+  compute_.note_request_flag(level.high);
+}
+
+void Pipeline::drive_outputs(const CorrectionCommand& cmd, const ActiveModel& model) noexcept {
+  DigitalIo& io = *handshake_;
+  // As the RSI flags: no "done" while the robot's new request has not been seen yet.
+  io.write(HandshakeLine::kDone, cmd.state == LoopState::kDone && cmd.request_flag);
+  io.write(HandshakeLine::kFault, cmd.state == LoopState::kFault);
+  io.write(HandshakeLine::kInTolerance, compute_.in_tolerance(model));
+}
 
 void Pipeline::use_rsi_tags(RsiTagSource& tags) {
   if (running_) {
@@ -325,8 +356,7 @@ void Pipeline::compute_loop() noexcept {
   std::uint64_t seen = 0;
   LoopState last_state = LoopState::kIdle;
   std::uint8_t last_variant = kFullModelVariant;
-  bool request_flag = false;  // the robot program's request tag, as last seen
-  const auto flag_tag = static_cast<std::size_t>(config_.request_tag);
+  bool request_flag = false;  // the robot program's request, as last seen
   notify_loop_entry("compute");
   while (true) {
     compute_wake_.wait(seen, std::memory_order_acquire);
@@ -341,6 +371,7 @@ void Pipeline::compute_loop() noexcept {
       if (sample.new_session || sample.robot_lost) {
         compute_.link_reset(sample.link_session, sample.robot_lost, sample.applied);
         request_flag = false;  // a new session's first raised flag is a new request
+        rsi_handshake_.reset();
         compute_.note_request_flag(false);
       }
       if (sample.robot_lost) {
@@ -352,14 +383,14 @@ void Pipeline::compute_loop() noexcept {
       if (rsi_tags_ != nullptr) {
         rsi_tags_->take(sample.input);
       }
-      if (config_.request_tag >= 0 && ((sample.input.tag_mask >> flag_tag) & 1U) != 0) {
-        const bool high = sample.input.tags[flag_tag] >= 0.5;
-        if (high != request_flag) {
-          compute_.request(high ? LoopRequest::kPosition : LoopRequest::kStop);
-        }
-        request_flag = high;
-        compute_.note_request_flag(high);
+      if (handshake_ == nullptr) {
+        rsi_handshake_.take(sample.input);  // every packet's flag, in order
+        take_request(rsi_handshake_, request_flag);
       }
+    }
+    if (handshake_ != nullptr) {
+      take_request(*handshake_, request_flag);
+      handshake_->write(HandshakeLine::kCameraTrigger, true);  // a pulse as long as the step
     }
     while (requests_.try_pop(request)) {
       compute_.request(request);
@@ -369,6 +400,10 @@ void Pipeline::compute_loop() noexcept {
     const ActiveModel& model = model_.latest();
     const CorrectionCommand& cmd = compute_.step(model, frame, now);
     commands_.try_push(cmd);
+    if (handshake_ != nullptr) {
+      drive_outputs(cmd, model);
+      handshake_->write(HandshakeLine::kCameraTrigger, false);
+    }
     if (newest_sample != 0) {
       command_for_sample_.store(newest_sample, std::memory_order_release);
       command_word_.fetch_add(1, std::memory_order_release);

@@ -134,6 +134,120 @@ TEST_F(PipelineTest, EventsTheNonRtSideDoesNotDrainAreCountedAsDrops) {
   EXPECT_EQ(logged + pipeline.ring_drops(), kMalformed);
 }
 
+// Each answer carries the command computed from its own packet, or it is counted as an overrun
+// (compute did not finish within the answer budget): never silently an older one.
+TEST_F(PipelineTest, AnAnswerCarriesItsOwnPacketsCommandOrCountsAnOverrun) {
+  PipelineConfig config = small_config();
+  config.rsi.cycle_ns = 20'000'000;
+  config.rsi.silence_cycles = 1000;
+  config.answer_budget_ns = 5'000'000;
+  config.cycle_ring_capacity = 256;
+  Pipeline pipeline(config, link_, acquisition_);
+  pipeline.start();
+  test::FakeController robot(true, false, config.rsi.cycle_ns, 1);
+  constexpr int kPackets = 30;
+  auto due = std::chrono::steady_clock::now();
+  for (int i = 0; i < kPackets; ++i) {
+    due += std::chrono::nanoseconds(config.rsi.cycle_ns);
+    std::this_thread::sleep_until(due);
+    ASSERT_TRUE(link_.send(robot.next()));
+    RobotOutput out;
+    ASSERT_TRUE(wait_until([&] { return link_.take_answer(out); })) << "packet " << i;
+  }
+  pipeline.stop();
+  std::uint64_t own = 0;
+  std::uint64_t answered = 0;
+  CycleSample cycle;
+  while (pipeline.pop_cycle(cycle)) {
+    ++answered;
+    own += cycle.command.ipoc == cycle.ipoc ? 1U : 0U;
+  }
+  EXPECT_EQ(answered, static_cast<std::uint64_t>(kPackets));
+  EXPECT_GT(own, 0U);
+  // The packets before the session opened are answered with no new correction: no command.
+  const std::uint64_t opening = pipeline.link_counters().opening.load();
+  EXPECT_EQ(own + pipeline.compute_overruns() + opening, answered)
+      << own << " answers with their own packet's command, " << pipeline.compute_overruns()
+      << " overruns, " << opening << " before the session opened";
+}
+
+// A handshake on its own lines (as GPIO is): levels set by the test, writes recorded.
+class FakeHandshake final : public DigitalIo {
+ public:
+  std::string_view kind() const noexcept override { return "fake"; }
+  bool has(HandshakeLine /*line*/) const noexcept override { return true; }
+  bool read(HandshakeLine line, LineLevel& out) noexcept override {
+    if (line != HandshakeLine::kRequest) {
+      return false;
+    }
+    out.high = request.load();
+    return true;
+  }
+  void write(HandshakeLine line, bool high) noexcept override {
+    if (line == HandshakeLine::kFault) {
+      fault.store(high);
+    } else if (line == HandshakeLine::kDone) {
+      done.store(high);
+    } else if (line == HandshakeLine::kCameraTrigger && high) {
+      triggers.fetch_add(1);
+    }
+  }
+  std::atomic<bool> request{false};
+  std::atomic<bool> fault{false};
+  std::atomic<bool> done{false};
+  std::atomic<int> triggers{0};
+};
+
+TEST_F(PipelineTest, AHandshakeOnItsOwnLinesStartsAndStopsTheLoopAndShowsItsState) {
+  PipelineConfig config = small_config();
+  config.rsi.cycle_ns = 4'000'000;
+  config.rsi.silence_cycles = 1000;
+  Pipeline pipeline(config, link_, acquisition_);
+  FakeHandshake io;
+  pipeline.use_handshake(io);
+  pipeline.start();
+  test::FakeController robot(true, false, config.rsi.cycle_ns, 1);
+  auto due = std::chrono::steady_clock::now();
+  const auto packet = [&] {
+    due += std::chrono::nanoseconds(config.rsi.cycle_ns);
+    std::this_thread::sleep_until(due);
+    ASSERT_TRUE(link_.send(robot.next()));
+    RobotOutput out;
+    ASSERT_TRUE(wait_until([&] { return link_.take_answer(out); }));
+  };
+  for (int i = 0; i < 20; ++i) {
+    packet();
+  }
+  EXPECT_FALSE(io.fault.load());
+  io.request.store(true);  // positioning asked for, with no model: a fault the line shows
+  for (int i = 0; i < 200 && !io.fault.load(); ++i) {
+    packet();
+  }
+  EXPECT_TRUE(io.fault.load());
+  EXPECT_EQ(pipeline.last_command().fault, FaultCode::kNoModel);
+  io.request.store(false);  // handed back: idle, the fault line drops
+  for (int i = 0; i < 200 && io.fault.load(); ++i) {
+    packet();
+  }
+  EXPECT_FALSE(io.fault.load());
+  EXPECT_EQ(pipeline.last_command().state, LoopState::kIdle);
+  EXPECT_FALSE(io.done.load());
+  pipeline.stop();
+  // A trigger pulse per compute step: one per packet that drives the loop, fewer when two
+  // packets share a step.
+  EXPECT_GE(io.triggers.load(), 10);
+  EXPECT_LE(static_cast<std::uint64_t>(io.triggers.load()),
+            pipeline.link_counters().packets.load());
+}
+
+TEST_F(PipelineTest, ARequestTagAndAnotherHandshakeAreNotBothAllowed) {
+  PipelineConfig config = small_config();
+  config.request_tag = 0;
+  Pipeline pipeline(config, link_, acquisition_);
+  FakeHandshake io;
+  EXPECT_THROW(pipeline.use_handshake(io), std::invalid_argument);
+}
+
 TEST(PipelineThreads, EachHasAName) {
   EXPECT_STREQ(to_string(PipelineThread::kRsi), "rsi");
   EXPECT_STREQ(to_string(PipelineThread::kCompute), "compute");

@@ -71,6 +71,9 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
   // The robot program's request flag as the pipeline last read it, carried in the commands so
   // that the answer to a packet whose request has not reached this stage yet can tell.
   void note_request_flag(bool high) noexcept { cmd_.request_flag = high; }
+  // The last step's Δr is within tolerance on every DOF the model controls, while positioning,
+  // tracking or done (the in-tolerance output; the stop criterion also asks for the hold time).
+  bool in_tolerance(const ActiveModel& model) const noexcept;
 
   // The training row the last step recorded, or nullptr.
   const TrainingSample* training_sample() const noexcept {

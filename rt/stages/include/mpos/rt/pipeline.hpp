@@ -33,6 +33,7 @@
 #include "mpos/rt/compute_stage.hpp"
 #include "mpos/rt/latency_stats.hpp"
 #include "mpos/rt/rsi_answer.hpp"
+#include "mpos/rt/rsi_handshake.hpp"
 #include "mpos/rt/rt_setup.hpp"
 #include "mpos/rt/spsc_ring.hpp"
 #include "mpos/rt/triple_buffer.hpp"
@@ -142,6 +143,10 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   // stage's (configure that first). Connect before start().
   void use_rsi_tags(RsiTagSource& tags);
   const RsiTagSource* rsi_tags() const noexcept { return rsi_tags_; }
+  // The handshake on other lines than the RSI tags (GPIO): the compute thread reads its request
+  // each packet and drives done, fault, in-tolerance and the camera trigger. Not with a request
+  // tag configured (one handshake source at a time). Connect before start().
+  void use_handshake(DigitalIo& io);
 
   // Starts the threads (acquisition, compute, RSI). Throws RtSetupError when a thread's
   // settings require RT and a step failed; the reports are in reports().
@@ -201,6 +206,9 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   void compute_loop() noexcept;
   void acquisition_loop() noexcept;
   void event(RtEvent::Kind kind, std::uint64_t value, const char* detail) noexcept;
+  // The compute thread: the handshake's request, as a loop request when it changed.
+  void take_request(DigitalIo& io, bool& request_flag) noexcept;
+  void drive_outputs(const CorrectionCommand& cmd, const ActiveModel& model) noexcept;
   void report_changes(const CorrectionCommand& cmd, LoopState& last_state,
                       std::uint8_t& last_variant) noexcept;
 
@@ -225,7 +233,9 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   TripleBuffer<SignalFrame> tag_frame_view_;      // compute → non-RT (the RSI-tag signals)
   AcquisitionStage tag_stage_;                    // compute: judges the RSI-tag signals
   RsiTagSource* rsi_tags_ = nullptr;
-  SignalFrame merged_;  // compute's scratch: the frame it steps on
+  RsiTagHandshake rsi_handshake_;   // compute: the request tag, when no other handshake is used
+  DigitalIo* handshake_ = nullptr;  // compute: the GPIO handshake, if any
+  SignalFrame merged_;              // compute's scratch: the frame it steps on
 
   LatencyStats answer_latency_;
   LatencyStats compute_latency_;
