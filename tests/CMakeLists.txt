@@ -9,6 +9,8 @@ mpos_add_process_test(NAME cli_solve
 # python3-numpy: MPOS_PYTHON3, the interpreter `mpos plot` uses).
 mpos_add_process_test(NAME readme_numpy_recipe
   COMMAND ${MPOS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_readme_numpy.py ${PROJECT_SOURCE_DIR})
+mpos_add_process_test(NAME mposd_missing_device
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mposd_missing_device.sh $<TARGET_FILE:mposd>)
 mpos_add_process_test(NAME example_traces_are_reproducible
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_examples_reproducible.sh
           $<TARGET_FILE:mpos-tracegen> ${PROJECT_SOURCE_DIR})
