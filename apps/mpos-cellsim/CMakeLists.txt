@@ -1,6 +1,7 @@
 # `mpos-cellsim`: a long-running simulated robot cell — the KUKA controller's side of RSI, the arm
 # and the paper's Fig. 4 sensors (drivers/sim) — controlled through a Unix socket.
 add_library(mpos_cellsim_core STATIC
+  can_sensor_sender.cpp
   cell_loop.cpp
   cell_network.cpp
   cellsim_types.cpp
@@ -21,6 +22,8 @@ target_link_libraries(mpos_cellsim_core
   PRIVATE mpos_warnings)
 # The packets' numbers (mpos_text's formatter), the CSV log's writer and atomic file (training/).
 target_link_libraries(mpos_cellsim_core PUBLIC mpos_text mpos_training)
+# --sensors can: the driver's frame codec and raw socket, the same code mposd reads them with.
+target_link_libraries(mpos_cellsim_core PUBLIC mpos_socketcan)
 
 add_executable(mpos-cellsim main.cpp)
 target_link_libraries(mpos-cellsim PRIVATE mpos_cellsim_core CLI11::CLI11 mpos_warnings)
@@ -33,7 +36,12 @@ if(MPOS_BUILD_TESTS)
     tests/test_net_faults.cpp
     tests/test_robot_monitor.cpp
     tests/test_rsi_judge.cpp
+    tests/test_can_sensor_sender.cpp
     LIBS mpos_cellsim_core)
+  if(TARGET cellsim_tests)
+    # The driver's fake CAN port (drivers/socketcan/tests/fake_can_port.hpp).
+    target_include_directories(cellsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/drivers/socketcan/tests)
+  endif()
   # The built binary against a fake mposd over loopback.
   mpos_add_gtest(cellsim_process_tests tests/test_cellsim_process.cpp LIBS mpos_cellsim_core
                  PROCESS)

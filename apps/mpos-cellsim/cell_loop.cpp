@@ -95,7 +95,6 @@ void CellLoop::run() {
   try {
     std::int64_t next_cycle = monotonic_ns() + cycle_ns_;
     start_ns_ = next_cycle;
-    const bool udp = config_.sensors == SensorTransport::kUdp;
     if (config_.rt_priority > 0) {
       sched_param param{};
       param.sched_priority = config_.rt_priority;
@@ -111,7 +110,8 @@ void CellLoop::run() {
                     "started: %d ms cycle, %s mode, HOLDON=%d, late limit %d, sensors via %s, "
                     "from %s to %s",
                     config_.cycle_ms, config_.relative ? "relative" : "absolute",
-                    config_.holdon ? 1 : 0, config_.late_limit, udp ? "udp" : "rsi",
+                    config_.holdon ? 1 : 0, config_.late_limit,
+                    std::string(to_string(config_.sensors)).c_str(),
                     network_.local().to_string().c_str(), config_.mposd.to_string().c_str());
       event(line.data());
     }
@@ -232,6 +232,10 @@ void CellLoop::apply(const Command& c) {
     case CommandKind::kNetFlood:
       event(network_.apply(c, monotonic_ns()) + " (IPOC " + std::to_string(ipoc_) + ")");
       break;
+    case CommandKind::kCanError:
+    case CommandKind::kCanBusOff:
+      event(sensors_.apply_can(c) + " (IPOC " + std::to_string(ipoc_) + ")");
+      break;
     case CommandKind::kHome:
       home(false, 0.0);
       break;
@@ -343,6 +347,10 @@ void CellLoop::publish(bool wait) {
   s.duplicate_left = net.duplicate_left();
   s.reorder_left = net.reorder_left();
   s.flood_left = net.flood_left();
+  if (const CanSensorSender* can = sensors_.can()) {
+    s.can_errors_left = can->error_periods_left();
+    s.can_bus_off = can->bus_off();
+  }
   s.monitor = judge_.monitor();
   s.program_info = program_.info();
   {

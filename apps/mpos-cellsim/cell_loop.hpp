@@ -4,7 +4,7 @@
 //   rsi_judge.hpp      the robot side of RSI: matching answers, late/lost, HOLDON, Delay.D
 //   robot_program.hpp  RSI on/off, `home`, `program position`, the request tag
 //   cell_network.hpp   the controller's sockets and the `net` faults on the way to mposd
-//   sensor_sender.hpp  the sensors' readings into <Rob> tags or the MPSG stream
+//   sensor_sender.hpp  the sensors' readings into <Rob> tags, the MPSG stream or CAN frames
 //
 // Every --cycle-ms, on an absolute clock_nanosleep schedule, the thread
 //   1. takes the <Sen> answers waiting on its socket and judges the previous packet
@@ -16,7 +16,7 @@
 //   5. sends the next <Rob> packet (unless RSI is off) through the faulty network;
 //   6. publishes a status snapshot and the CSV row.
 // Between cycles it sends held-back packets, `net flood` datagrams and (--sensors udp) MPSG
-// datagrams as they fall due.
+// datagrams (--sensors can: CAN frames) as they fall due.
 //
 // The control side never blocks this thread: commands and snapshots are handed over under
 // mutexes that the cycle thread only ever try_locks (a busy lock postpones the hand-over by a

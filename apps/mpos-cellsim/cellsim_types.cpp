@@ -25,10 +25,27 @@ const CellSimConfig& checked(const CellSimConfig& c) {
     bad("--sensor-tags lists " + std::to_string(c.sensor_tags.size()) + " tags for " +
         std::to_string(n) + " sensors (one each, in order)");
   }
-  if (c.sensors == SensorTransport::kUdp && !(c.sensor_hz > 0.0 && c.sensor_hz <= 10000.0)) {
+  if (c.sensors != SensorTransport::kRsi && !(c.sensor_hz > 0.0 && c.sensor_hz <= 10000.0)) {
     bad("--sensor-hz must be within (0, 10000]");
   }
+  constexpr std::uint32_t kStandardIdMax = 0x7FF;
+  if (c.sensors == SensorTransport::kCan && c.can_base_id + n - 1 > kStandardIdMax) {
+    bad("--can-base-id " + std::to_string(c.can_base_id) + " + " + std::to_string(n - 1) +
+        " sensors goes beyond the standard CAN ids (0x7FF)");
+  }
   return c;
+}
+
+std::string_view to_string(SensorTransport transport) noexcept {
+  switch (transport) {
+    case SensorTransport::kRsi:
+      return "rsi";
+    case SensorTransport::kUdp:
+      return "udp";
+    case SensorTransport::kCan:
+      return "can";
+  }
+  return "unknown";
 }
 
 std::string_view to_string(ProgramState state) noexcept {

@@ -19,7 +19,9 @@ namespace mpos::cellsim {
 
 inline constexpr std::size_t kMaxCellSensors = 32;
 
-enum class SensorTransport { kRsi, kUdp };
+enum class SensorTransport { kRsi, kUdp, kCan };
+
+std::string_view to_string(SensorTransport transport) noexcept;
 
 struct CellSimConfig {
   net::Endpoint mposd;  // where the <Rob> packets go
@@ -34,7 +36,10 @@ struct CellSimConfig {
   SensorTransport sensors = SensorTransport::kRsi;
   std::vector<std::string> sensor_tags;  // kRsi: one per sensor, in order
   net::Endpoint udp_target;              // kUdp: where the MPSG datagrams go
-  double sensor_hz = 250.0;              // kUdp: datagrams per second
+  double sensor_hz = 250.0;              // kUdp, kCan: datagrams (frame sets) per second
+  std::string can_interface = "vcan0";   // kCan: the bus
+  std::uint32_t can_base_id = 0x180;     // kCan: sensor i sends standard id base + i
+  bool can_fd = false;                   // kCan: CAN FD frames (the interface needs mtu 72)
   std::string request_tag;               // written in <Rob>; empty: none
   std::string status_tag;                // read from <Sen>; empty: not expected
   std::string done_tag;
@@ -76,8 +81,11 @@ struct Counters {
   std::uint64_t strays = 0;            // stray copies sent by `net stray`
   std::uint64_t flood = 0;             // datagrams sent by `net flood`
   std::uint64_t udp_datagrams = 0;     // MPSG datagrams sent (--sensors udp)
+  std::uint64_t can_frames = 0;        // sensor data frames sent (--sensors can)
+  std::uint64_t can_error_frames = 0;  // error frames sent by `can error` and `can busoff`
+  std::uint64_t can_unencodable = 0;   // readings not sent: NaN or beyond the frame's field
   std::uint64_t overruns = 0;          // cycles the thread started a whole cycle late
-  std::uint64_t send_errors = 0;       // datagrams the socket refused to send
+  std::uint64_t send_errors = 0;       // datagrams (or frames) the socket refused to send
 };
 
 struct ProgramInfo {
@@ -135,6 +143,8 @@ struct Snapshot {
   int duplicate_left = 0;
   int reorder_left = 0;
   int flood_left = 0;
+  int can_errors_left = 0;  // sensor periods `can error` still replaces
+  bool can_bus_off = false;
   bool sending = false;  // RSI on
   bool stopped = false;
 };

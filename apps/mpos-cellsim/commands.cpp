@@ -173,6 +173,18 @@ Command parse_command(std::string_view line, std::span<const std::string> sensor
           "usage: net lose N | net delay MS N | net dup N | net reorder N DEPTH | net stray "
           "IPOC_OFFSET [same|other] | net flood garbage|rob|foreign EVERY_MS N");
     }
+  } else if (verb == "can") {
+    if (w.size() >= 2 && w[1] == "error") {
+      expect_words(w, 3, "can error N");
+      c.kind = CommandKind::kCanError;
+      c.count = count(w[2], "can error", 1, 1'000'000);
+    } else if (w.size() >= 2 && w[1] == "busoff") {
+      expect_words(w, 3, "can busoff MS");
+      c.kind = CommandKind::kCanBusOff;
+      c.delay_ms = count(w[2], "can busoff", 1, 600'000);
+    } else {
+      fail("usage: can error N | can busoff MS");
+    }
   } else if (verb == "home") {
     expect_words(w, 1, "home");
     c.kind = CommandKind::kHome;
@@ -194,7 +206,7 @@ Command parse_command(std::string_view line, std::span<const std::string> sensor
   } else {
     fail("unknown request '" + verb +
          "' (status, part, fault, net lose, net delay, net dup, net reorder, net stray, net flood, "
-         "home, teach, program position, wait, quit)");
+         "can error, can busoff, home, teach, program position, wait, quit)");
   }
   return c;
 }

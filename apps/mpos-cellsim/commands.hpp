@@ -2,8 +2,8 @@
 // The cell simulator's control requests, one text line each (see main.cpp's help):
 //   status | part DX DY DZ DA DB DC | fault SENSOR dead|freeze|nan|ok | net lose N |
 //   net delay MS N | net dup N | net reorder N DEPTH | net stray IPOC_OFFSET [same|other] |
-//   net flood garbage|rob|foreign EVERY_MS N | home | teach | program position [TIMEOUT_S] |
-//   wait [TIMEOUT_S] | quit
+//   net flood garbage|rob|foreign EVERY_MS N | can error N | can busoff MS | home | teach |
+//   program position [TIMEOUT_S] | wait [TIMEOUT_S] | quit
 
 #include <cstddef>
 #include <cstdint>
@@ -27,6 +27,8 @@ enum class CommandKind {
   kNetReorder,    // the next `count` packets each held back 0..`depth` cycles, at random
   kNetStray,      // one copy of the next packet with IPOC + `ipoc_offset`
   kNetFlood,      // `count` datagrams of `flood` every `delay_ms`
+  kCanError,      // --sensors can: an error frame in place of the next `count` periods' data
+  kCanBusOff,     // --sensors can: bus-off for `delay_ms`
   kHome,
   kTeach,
   kProgramPosition,
@@ -48,9 +50,9 @@ struct Command {
   PoseVector part = PoseVector::Zero();  // kPart: mm, deg
   std::size_t sensor = 0;                // kFault: index into the sensor names
   sim::SensorFault fault = sim::SensorFault::kNone;
-  int count = 0;                 // kNetLose, kNetDelay, kNetDuplicate, kNetReorder, kNetFlood
-  int delay_ms = 0;              // kNetDelay; kNetFlood: the interval
-  int depth = 0;                 // kNetReorder: cycles
+  int count = 0;     // kNetLose, kNetDelay, kNetDuplicate, kNetReorder, kNetFlood, kCanError
+  int delay_ms = 0;  // kNetDelay, kCanBusOff; kNetFlood: the interval
+  int depth = 0;     // kNetReorder: cycles
   std::int64_t ipoc_offset = 0;  // kNetStray
   bool same_port = false;        // kNetStray: from the controller's own port
   FloodKind flood = FloodKind::kGarbage;

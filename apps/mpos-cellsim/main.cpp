@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <array>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -17,6 +18,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -49,6 +51,10 @@ constexpr const char* kRequests = R"(Control requests (mpos-cellsim ctl --contro
                                port (other, the default) or the controller's own (same)
   net flood garbage|rob|foreign MS N  N datagrams, one every MS ms: not RSI, or a <Rob> with one
                                old IPOC, from another port; or a <Rob> from 127.0.0.2
+  can error N                  --sensors can: each of the next N sensor periods sends an error
+                               frame (a bus error) in place of its data frames
+  can busoff MS                --sensors can: a bus-off error frame, MS ms of silence, then a
+                               "restarted" error frame and data again
   home                         RSI off, the robot program moves to the nominal pose, RSI on
                                again after --pause-cycles (a new session)
   teach                        the tool's pose relative to the part now is the reference
@@ -81,6 +87,20 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t n, const 
   return out;
 }
 
+// A standard CAN id, decimal or hexadecimal with 0x (as CAN ids are written).
+std::uint32_t parse_can_id(const std::string& text, const char* what) {
+  const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+  const std::string digits = hex ? text.substr(2) : text;
+  std::uint64_t value = 0;
+  const auto [end, ec] =
+      std::from_chars(digits.data(), digits.data() + digits.size(), value, hex ? 16 : 10);
+  if (digits.empty() || ec != std::errc{} || end != digits.data() + digits.size() ||
+      value > 0x7FF) {
+    throw CLI::ValidationError(what, "'" + text + "' is not a standard CAN id (0..0x7FF)");
+  }
+  return static_cast<std::uint32_t>(value);
+}
+
 mpos::net::Endpoint parse_host_port(const std::string& text, const char* what) {
   const std::size_t colon = text.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) {
@@ -109,6 +129,12 @@ mpos::net::ControlReply handle(CellLoop& loop, const CellSimConfig& cfg, std::at
                                const std::string& request) {
   using Pending = std::optional<std::string>;
   const Command c = mpos::cellsim::parse_command(request, loop.sensor_names());
+  if ((c.kind == CommandKind::kCanError || c.kind == CommandKind::kCanBusOff) &&
+      cfg.sensors != mpos::cellsim::SensorTransport::kCan) {
+    throw std::invalid_argument("can: the sensors go via " +
+                                std::string(mpos::cellsim::to_string(cfg.sensors)) +
+                                ", not CAN (start with --sensors can)");
+  }
   const auto now = [] { return std::chrono::steady_clock::now(); };
   const auto status = [&loop, &cfg] {
     return mpos::cellsim::status_json(loop.snapshot(), loop.sensor_names(), cfg).dump(2);
@@ -286,6 +312,7 @@ int run(int argc, char** argv) {
   std::string sensors = "rsi";
   std::vector<std::string> sensor_tags{"AK.A1", "AK.A2", "AK.A3", "AK.A4"};
   std::string udp_target = "127.0.0.1:49200";
+  std::string can_base_id = "0x180";
   std::string control_path;
   std::string csv_path;
   std::string part;
@@ -328,15 +355,26 @@ int run(int argc, char** argv) {
                  "relative, 1 in absolute mode")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "0", "1"}));
-  app.add_option("--sensors", sensors, "How the sensor values reach mposd: rsi tags or udp")
+  app.add_option("--sensors", sensors,
+                 "How the sensor values reach mposd: rsi tags, udp datagrams or can frames")
       ->capture_default_str()
-      ->check(CLI::IsMember({"rsi", "udp"}));
+      ->check(CLI::IsMember({"rsi", "udp", "can"}));
   app.add_option("--sensor-tags", sensor_tags, "RSI input tags, one per sensor in order")
       ->capture_default_str()
       ->delimiter(',');
   app.add_option("--udp-target", udp_target, "Where the MPSG datagrams go (--sensors udp)")
       ->capture_default_str();
-  app.add_option("--sensor-hz", cfg.sensor_hz, "MPSG datagrams per second (--sensors udp)")
+  app.add_option("--can-interface", cfg.can_interface,
+                 "The CAN interface the frames go out on (--sensors can); must be up")
+      ->capture_default_str();
+  app.add_option("--can-base-id", can_base_id,
+                 "Sensor i sends standard CAN id BASE + i, its value in bytes 0..3 as a "
+                 "little-endian int32 in um (--sensors can)")
+      ->capture_default_str();
+  app.add_flag("--can-fd", cfg.can_fd,
+               "Send CAN FD frames (--sensors can; the interface needs mtu 72)");
+  app.add_option("--sensor-hz", cfg.sensor_hz,
+                 "MPSG datagrams or CAN frame sets per second (--sensors udp, can)")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 10000.0));
   app.add_option("--request-tag", cfg.request_tag,
@@ -423,8 +461,10 @@ int run(int argc, char** argv) {
   }
   cfg.relative = mode == "relative";
   cfg.holdon = holdon == "auto" ? !cfg.relative : holdon == "1";
-  cfg.sensors = sensors == "rsi" ? mpos::cellsim::SensorTransport::kRsi
-                                 : mpos::cellsim::SensorTransport::kUdp;
+  cfg.sensors = sensors == "rsi"   ? mpos::cellsim::SensorTransport::kRsi
+                : sensors == "udp" ? mpos::cellsim::SensorTransport::kUdp
+                                   : mpos::cellsim::SensorTransport::kCan;
+  cfg.can_base_id = parse_can_id(can_base_id, "--can-base-id");
   cfg.sensor_tags = sensor_tags;
   if (cfg.sensors == mpos::cellsim::SensorTransport::kUdp) {
     cfg.udp_target = parse_host_port(udp_target, "--udp-target");

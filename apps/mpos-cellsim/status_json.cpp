@@ -58,7 +58,7 @@ nlohmann::ordered_json status_json(const Snapshot& s, const std::vector<std::str
   j["cycle_ms"] = config.cycle_ms;
   j["mode"] = config.relative ? "relative" : "absolute";
   j["holdon"] = config.holdon;
-  j["sensors_via"] = config.sensors == SensorTransport::kRsi ? "rsi" : "udp";
+  j["sensors_via"] = std::string(to_string(config.sensors));
   j["session"] = s.session;
   j["rsi"] = s.sending ? "on" : (s.stopped ? "stopped" : "paused");
   j["pause_left"] = s.pause_left;
@@ -106,12 +106,22 @@ nlohmann::ordered_json status_json(const Snapshot& s, const std::vector<std::str
                    {"strays", c.strays},
                    {"flood", c.flood},
                    {"udp_datagrams", c.udp_datagrams},
+                   {"can_frames", c.can_frames},
+                   {"can_error_frames", c.can_error_frames},
+                   {"can_unencodable", c.can_unencodable},
                    {"overruns", c.overruns},
                    {"send_errors", c.send_errors}};
   j["latency_us"] = {{"last", micros(s.last_latency_ns)}, {"max", micros(s.max_latency_ns)}};
   j["net"] = {{"lose_left", s.lose_left},       {"delay_left", s.delay_left},
               {"delay_ms", s.delay_ms},         {"duplicate_left", s.duplicate_left},
               {"reorder_left", s.reorder_left}, {"flood_left", s.flood_left}};
+  if (config.sensors == SensorTransport::kCan) {
+    j["can"] = {{"interface", config.can_interface},
+                {"base_id", config.can_base_id},
+                {"fd", config.can_fd},
+                {"error_periods_left", s.can_errors_left},
+                {"bus_off", s.can_bus_off}};
+  }
   j["monitor"] = monitor_json(s.monitor, config.limits);
   const ProgramInfo& p = s.program_info;
   Json program = {{"state", std::string(to_string(p.state))},

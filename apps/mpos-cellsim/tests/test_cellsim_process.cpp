@@ -631,4 +631,26 @@ TEST(CellSimProcess, RefusesBadOptionsAndUnreachableSockets) {
   EXPECT_NE(r.output.find("cannot reach"), std::string::npos) << r.output;
 }
 
+// No CAN on this machine: what can be checked is that a missing interface or a bad id stops the
+// start with a message naming the option, and that `can` requests need --sensors can.
+TEST(CellSimProcess, CanSensorsRefuseAMissingInterfaceAndBadIds) {
+  const std::string bin = kBin;
+  Shell r = shell(bin + " --sensors can --can-interface nosuch0");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("--can-interface nosuch0: no such interface"), std::string::npos)
+      << r.output;
+  r = shell(bin + " --sensors can --can-base-id 0x800");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("'0x800' is not a standard CAN id"), std::string::npos) << r.output;
+  r = shell(bin + " --sensors can --can-base-id 0x7FE");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("beyond the standard CAN ids"), std::string::npos) << r.output;
+
+  FakeMposd peer;
+  CellSim sim(peer.port(), {});
+  r = sim.ctl("can error 3");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("the sensors go via rsi, not CAN"), std::string::npos) << r.output;
+}
+
 }  // namespace
