@@ -1,5 +1,6 @@
 #include "daemon_commands.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -14,12 +15,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Polls `request` until `finished` says so or the timeout passes; returns the last reply.
+// Polls `request` until `finished` says so or the timeout passes; returns the last reply. A
+// reply may take as long as the time left: mposd answers only between the steps of its main
+// loop, and the solve at the end of a training is one step (seconds on a slow or emulated box).
 template <typename Finished>
 nlohmann::json poll(const DaemonArgs& args, const std::string& request, Finished finished) {
   const auto until = Clock::now() + std::chrono::duration<double>(args.timeout_s);
   while (true) {
-    nlohmann::json j = nlohmann::json::parse(daemon::control_request(args.socket, request));
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
+    const int wait_ms = static_cast<int>(std::clamp<std::int64_t>(left, 5000, 600'000));
+    nlohmann::json j =
+        nlohmann::json::parse(daemon::control_request(args.socket, request, wait_ms));
     if (finished(j) || Clock::now() > until) {
       return j;
     }

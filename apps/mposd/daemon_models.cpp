@@ -158,7 +158,10 @@ void Daemon::finish_training() {
     return;
   }
   try {
+    const std::int64_t solve_from = monotonic_ns();
     TrainingOutcome out = session->finish();
+    std::cerr << "mposd: training solved and written in "
+              << (monotonic_ns() - solve_from) / 1'000'000 << " ms\n";
     const bool activate_it = out.acceptable || session->force();
     training_status_ = {{"state", "done"},
                         {"trace", out.trace_path},

@@ -168,8 +168,9 @@ TEST(TelemetryMonitor, ShowsEveryStatusCounterAndEverySourceByName) {
     EXPECT_THAT(f, HasSubstr(std::string(c.name) + " " + std::to_string(status.counters.*c.value)))
         << c.name;
   }
-  EXPECT_THAT(f, HasSubstr("source udp"));
-  EXPECT_THAT(f, HasSubstr("source rsi"));
+  EXPECT_THAT(f, HasSubstr("source udp: open"));
+  EXPECT_THAT(f, HasSubstr("source can can0: lost (last error: CAN bus-off)"));
+  EXPECT_THAT(f, HasSubstr("reopens 3"));
   EXPECT_THAT(f, HasSubstr("received 500"));
   EXPECT_THAT(f, HasSubstr("stale 3"));
 }

@@ -11,9 +11,12 @@
 # tier runs one test at a time), so a fixed port serves; MPOS_CELL_PORT overrides it.
 #
 # Usage: cell_can.sh BIN_DIR   (a directory with mposd, mpos and mpos-cellsim)
+#        cell_can.sh MPOSD MPOS MPOS_CELLSIM   (tests.list: the tier copies each into the image)
 # Prints each step and a last line `cell_can: PASS` or `cell_can: FAIL: why`; exit 0 / 1.
 
 bin=${1:-}
+# Given the programs themselves (all in one directory, as the build puts them): their directory.
+[ -f "$bin" ] && bin=$(dirname "$bin")
 port=${MPOS_CELL_PORT:-49152}
 can=vcan0
 tolerance_mm=0.02
