@@ -58,12 +58,14 @@ std::size_t read_bytes(const MapReader& r, const char* key, std::size_t max,
 
 }  // namespace
 
-void refuse_can_keys(const MapReader& r) {
-  for (const char* key : kCanSignalKeys) {
-    if (r.has(key)) {
-      r.fail_key(key, "only for source: can");
-    }
+void read_scaling(const MapReader& r, double& scale, double& offset, std::string& unit) {
+  constexpr double kHuge = 1e12;
+  r.optional("scale", scale, -kHuge, kHuge);
+  if (scale == 0.0) {
+    r.fail_key("scale", "must not be 0");
   }
+  r.optional("offset", offset, -kHuge, kHuge);
+  r.optional("unit", unit);
 }
 
 void read_can_signal(const MapReader& r, CanSignalConfig& out) {
@@ -90,13 +92,7 @@ void read_can_signal(const MapReader& r, CanSignalConfig& out) {
                          ? socketcan::ByteOrder::kLittle
                          : socketcan::ByteOrder::kBig;
   r.optional("signed", out.layout.is_signed);
-  constexpr double kHuge = 1e12;
-  r.optional("scale", out.layout.scale, -kHuge, kHuge);
-  if (out.layout.scale == 0.0) {
-    r.fail_key("scale", "must not be 0");
-  }
-  r.optional("offset", out.layout.offset, -kHuge, kHuge);
-  r.optional("unit", out.unit);
+  read_scaling(r, out.layout.scale, out.layout.offset, out.unit);
   if (!r.has("request")) {
     return;
   }

@@ -8,13 +8,16 @@ namespace mpos::config {
 
 // Every key only a CAN signal may have.
 inline constexpr std::initializer_list<const char*> kCanSignalKeys = {
-    "interface",  "id",     "extended", "fd",     "byte", "bytes",
-    "byte_order", "signed", "scale",    "offset", "unit", "request"};
+    "interface", "id", "extended", "fd", "byte", "bytes", "byte_order", "signed", "request"};
 
-// Reads them from `r` (a signal's map). Throws FileError naming the key and the line.
+// The keys a CAN signal shares with a camera signal: value = scale · raw + offset, in `unit`.
+inline constexpr std::initializer_list<const char*> kScaledSignalKeys = {"scale", "offset", "unit"};
+
+// Reads the CAN keys and the scaled keys from `r` (a signal's map). Throws FileError naming the
+// key and the line.
 void read_can_signal(const MapReader& r, CanSignalConfig& out);
 
-// Fails on the first CAN key in `r` (a signal that is not `source: can`).
-void refuse_can_keys(const MapReader& r);
+// Reads the scaled keys; `scale` and `offset` keep their defaults when left out.
+void read_scaling(const MapReader& r, double& scale, double& offset, std::string& unit);
 
 }  // namespace mpos::config

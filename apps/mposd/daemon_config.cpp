@@ -10,8 +10,10 @@
 #include <utility>
 
 #include "active_model_builder.hpp"
+#include "camera_config_reader.hpp"
 #include "can_signal_config.hpp"
 #include "control_socket.hpp"
+#include "handshake_config_reader.hpp"
 #include "mpos/hal/robot_link.hpp"
 #include "mpos/hal/signal_frame.hpp"
 #include "mpos/net/udp_socket.hpp"
@@ -244,9 +246,11 @@ MapReader signal_reader(const YAML::Node& node, const std::string& file, std::st
           file,
           std::move(path),
           {"name", "source", "tag", "channel", "column", "min", "max", "timeout_ms", "max_jump",
-           // source: can (can_signal_config.hpp)
+           // source: can (can_signal_config.hpp); scale, offset and unit also source: camera
            "interface", "id", "extended", "fd", "byte", "bytes", "byte_order", "signed", "scale",
-           "offset", "unit", "request"}};
+           "offset", "unit", "request",
+           // source: camera (camera_config_reader.hpp)
+           "camera", "feature", "output"}};
 }
 
 void read_signals(const MapReader& top, DaemonConfig& cfg) {
@@ -276,16 +280,25 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
                              r.where(first->second) + ")");
     }
     if (!r.has("source")) {
-      r.fail_key("source", "missing (required: rsi, udp, replay or can)");
+      r.fail_key("source", "missing (required: rsi, udp, replay, can or camera)");
     }
-    static constexpr std::array<SourceKind, 4> kKinds = {
-        SourceKind::kRsiTag, SourceKind::kUdpStream, SourceKind::kReplay, SourceKind::kCan};
-    s.source = kKinds[r.choice("source", {"rsi", "udp", "replay", "can"}, 0)];
+    static constexpr std::array<SourceKind, 5> kKinds = {
+        SourceKind::kRsiTag, SourceKind::kUdpStream, SourceKind::kReplay, SourceKind::kCan,
+        SourceKind::kCamera};
+    s.source = kKinds[r.choice("source", {"rsi", "udp", "replay", "can", "camera"}, 0)];
     s.where = r.where(list[i]) + ": " + path + " '" + s.name + "'";
     if (s.source == SourceKind::kCan) {
       read_can_signal(r, s.can);
     } else {
-      refuse_can_keys(r);
+      r.refuse(kCanSignalKeys, "only for source: can");
+    }
+    if (s.source == SourceKind::kCamera) {
+      read_camera_signal(r, i, cfg, s);
+    } else {
+      r.refuse(kCameraSignalKeys, "only for source: camera");
+    }
+    if (s.source != SourceKind::kCan && s.source != SourceKind::kCamera) {
+      r.refuse(kScaledSignalKeys, "only for source: can or camera");
     }
     if (s.source == SourceKind::kRsiTag) {
       r.required("tag", s.tag);
@@ -533,18 +546,22 @@ DaemonConfig load_daemon_config(const std::string& file) {
   DaemonConfig cfg;
   cfg.file = file;
   const YAML::Node root = load_yaml(file);
-  const MapReader top(root, file, "",
-                      {"rt", "robot", "acquisition_hz", "signals", "udp_stream", "replay", "model",
-                       "controller", "limits", "positioning", "training", "telemetry", "control"});
+  const MapReader top(
+      root, file, "",
+      {"rt", "robot", "handshake", "acquisition_hz", "cameras", "signals", "udp_stream", "replay",
+       "model", "controller", "limits", "positioning", "training", "telemetry", "control"});
   read_rt(top, cfg.rt);
   read_robot(top, cfg.robot);
+  read_handshake(top, cfg);
   top.optional("acquisition_hz", cfg.acquisition_hz, 1.0, 10000.0);
   if (top.has("replay")) {
     const MapReader r(top.child("replay"), file, "replay", {"trace", "loop"});
     r.required("trace", cfg.replay.trace);
     r.optional("loop", cfg.replay.loop);
   }
+  read_cameras(top, cfg);
   read_signals(top, cfg);
+  check_cameras(top, cfg);
   check_replay(top, cfg);
   read_udp_stream(top, cfg);
   top.optional("model", cfg.model);

@@ -7,8 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "mpos/gpiod/gpio_handshake.hpp"
 #include "mpos/hal/dof.hpp"
 #include "mpos/socketcan/can_signal.hpp"
+#include "mpos/v4l2/camera_config.hpp"
 
 namespace mpos::config {
 
@@ -51,7 +53,7 @@ struct RobotConfig {
   bool holdon = false;
 };
 
-enum class SourceKind { kRsiTag, kUdpStream, kReplay, kCan };
+enum class SourceKind { kRsiTag, kUdpStream, kReplay, kCan, kCamera };
 
 // A signal in a CAN frame (source: can): the interface, the field's layout, and an optional
 // request frame for a sensor that answers only when asked.
@@ -65,14 +67,25 @@ struct CanSignalConfig {
   double request_period_ms = 0.0;
 };
 
+// A signal measured on a camera image (source: camera): which value of which feature of which
+// camera. Its scale and offset live in that feature's v4l2::SignalOutput, where the driver
+// applies them.
+struct CameraSignalConfig {
+  std::size_t camera = 0;   // index in DaemonConfig::cameras
+  std::size_t feature = 0;  // index in that camera's features
+  std::size_t output = 0;   // blob: 0 x, 1 y; edge: 0 position; gap: 0 width, 1 centre
+  std::string unit;
+};
+
 struct SignalConfig {
   std::string name;
   SourceKind source = SourceKind::kRsiTag;
-  std::string tag;      // kRsiTag: the RSI tag, e.g. "AK.A1" or "DiL"
-  int channel = 0;      // kUdpStream: index of the value in the datagram
-  std::string column;   // kReplay: the trace's signal name (default: name)
-  CanSignalConfig can;  // kCan
-  std::string where;    // "mposd.yaml:42:5: signals[3] 'd4'": where it was configured
+  std::string tag;            // kRsiTag: the RSI tag, e.g. "AK.A1" or "DiL"
+  int channel = 0;            // kUdpStream: index of the value in the datagram
+  std::string column;         // kReplay: the trace's signal name (default: name)
+  CanSignalConfig can;        // kCan
+  CameraSignalConfig camera;  // kCamera
+  std::string where;          // "mposd.yaml:42:5: signals[3] 'd4'": where it was configured
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   double timeout_ms = 100.0;                                  // older is invalid
@@ -158,12 +171,31 @@ struct ControlConfig {
   int mode = 0660;  // file permissions of the socket
 };
 
+// A camera (cameras[i]) as the driver takes it: every feature's outputs filled from the signals
+// that use it, each output's frame index being that signal's position in `signals`.
+struct CameraSetup {
+  v4l2::CameraConfig config;
+  std::string where;  // "mposd.yaml:60:5: cameras[0] 'cam'": where it was configured
+};
+
+enum class HandshakeSource { kRsi, kGpio };
+
+// The robot handshake (hal/include/mpos/hal/digital_io.hpp), one carrier at a time: RSI tags
+// (robot.request_tag, done_tag, fault_tag) or GPIO lines (drivers/gpiod/README.md).
+struct HandshakeConfig {
+  HandshakeSource source = HandshakeSource::kRsi;
+  gpiod::GpioHandshakeConfig gpio;  // kGpio: the lines, each empty when not used
+  std::string where;                // "mposd.yaml:80:3: handshake"; empty when not configured
+};
+
 struct DaemonConfig {
   std::string file;  // where it was read from
   RtConfig rt;
   RobotConfig robot;
   double acquisition_hz = 250.0;
   std::vector<SignalConfig> signals;
+  std::vector<CameraSetup> cameras;
+  HandshakeConfig handshake;
   UdpStreamConfig udp_stream;
   ReplayConfig replay;
   std::string model;  // model file (JSON) to activate at start; empty: none

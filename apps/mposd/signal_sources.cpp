@@ -7,6 +7,7 @@
 #include "mpos/replay/trace_replay_source.hpp"
 #include "mpos/socketcan/raw_can_port.hpp"
 #include "mpos/socketcan/socketcan_source.hpp"
+#include "mpos/v4l2/camera_signal_source.hpp"
 
 namespace mpos::daemon {
 
@@ -104,15 +105,27 @@ SignalSources::SignalSources(const config::DaemonConfig& cfg, rt::AcquisitionSta
                                                                  replay_channels, cfg.replay.loop));
   }
   add_can_sources(cfg, owned_);
+  where_.resize(owned_.size());
+  for (const config::CameraSetup& camera : cfg.cameras) {
+    owned_.push_back(std::make_unique<v4l2::CameraSignalSource>(camera.config));
+    where_.push_back(camera.where);
+  }
   for (const auto& s : owned_) {
     acquisition.add_source(s.get());
   }
 }
 
 void SignalSources::start() {
-  for (const auto& s : owned_) {
-    s->start();
-    last_state_.push_back(s->health().state);
+  for (std::size_t i = 0; i < owned_.size(); ++i) {
+    try {
+      owned_[i]->start();
+    } catch (const DeviceError& e) {
+      if (where_[i].empty()) {
+        throw;
+      }
+      throw DeviceError(where_[i] + ": " + e.what());
+    }
+    last_state_.push_back(owned_[i]->health().state);
   }
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // The signal sources mposd reads besides the robot's own RSI tags, built from the config's
-// signals: the UDP stream, a replayed trace, one CAN source per interface. Owns them, starts
-// them (a missing device stops start-up with its name and config line), services them from the
+// signals: the UDP stream, a replayed trace, one CAN source per interface, one source per
+// camera. Owns them, starts them (a missing device stops start-up with its name and config
+// line), services them from the
 // main loop (a lost device is reopened with back-off and its loss and return are logged) and
 // stops them.
 
@@ -31,6 +32,9 @@ class SignalSources {
 
  private:
   std::vector<std::unique_ptr<SignalSource>> owned_;
+  // Per source, where it was configured, for a start error that does not say it; empty for a
+  // source that names its config entry itself.
+  std::vector<std::string> where_;
   std::vector<DeviceState> last_state_;
   const udp::UdpSignalSource* udp_ = nullptr;
 };

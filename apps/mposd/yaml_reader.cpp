@@ -238,6 +238,14 @@ void MapReader::fail_key(const char* key, const std::string& what) const {
   throw error_at(file_, n ? n.Mark() : node_.Mark(), "'" + path_of(key) + "': " + what);
 }
 
+void MapReader::refuse(std::initializer_list<const char*> keys, const std::string& why) const {
+  for (const char* key : keys) {
+    if (has(key)) {
+      fail_key(key, why);
+    }
+  }
+}
+
 void MapReader::optional(const char* key, bool& out) const {
   const YAML::Node n = node_[key];
   if (!n) {

@@ -29,6 +29,8 @@ class MapReader {
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const;
   [[noreturn]] void fail_key(const char* key, const std::string& what) const;
+  // Fails on the first of `keys` present (keys another kind of entry uses), saying `why`.
+  void refuse(std::initializer_list<const char*> keys, const std::string& why) const;
 
   // Reads a scalar into `out` if present; keeps the default otherwise. Throws FileError on a
   // wrong type, or when `check` says the value is out of its range.
