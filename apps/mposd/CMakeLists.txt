@@ -32,7 +32,8 @@ add_executable(mposd main.cpp)
 target_link_libraries(mposd PRIVATE mposd_core CLI11::CLI11 mpos_version mpos_warnings)
 
 if(MPOS_BUILD_TESTS)
-  mpos_add_gtest(mposd_tests tests/test_daemon_config.cpp tests/test_control_socket.cpp
+  mpos_add_gtest(mposd_tests tests/test_daemon_config.cpp tests/test_camera_config_reader.cpp
+                 tests/test_handshake_config_reader.cpp tests/test_control_socket.cpp
                  tests/test_log_throttle.cpp tests/test_fault_text.cpp LIBS mposd_core)
   # Some cases run mposd itself, as a user does.
   target_compile_definitions(mposd_tests PRIVATE MPOS_MPOSD="$<TARGET_FILE:mposd>")

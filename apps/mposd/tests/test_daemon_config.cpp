@@ -11,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "config_test_fixture.hpp"
 #include "daemon_config.hpp"
 #include "mpos/training/file_error.hpp"
 #include "mpos/training/model_file.hpp"
@@ -19,70 +20,6 @@
 
 namespace mpos::config {
 namespace {
-
-namespace fs = std::filesystem;
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string replace_all(std::string text, const std::string& from, const std::string& to) {
-  for (std::size_t at = text.find(from); at != std::string::npos;
-       at = text.find(from, at + to.size())) {
-    text.replace(at, from.size(), to);
-  }
-  return text;
-}
-
-class DaemonConfigTest : public ::testing::Test {
- protected:
-  DaemonConfigTest()
-      : dir_(fs::temp_directory_path() /
-             ("mposd_cfg_" + std::to_string(::getpid()) + "_" +
-              ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~DaemonConfigTest() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& text) {
-    const fs::path p = dir_ / ("config_" + std::to_string(counter_++) + ".yaml");
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-
-  // The control socket in this test's directory: the default /run/mpos need not exist here.
-  std::string control() const {
-    return "control: {socket: " + (dir_ / "mposd.sock").string() + "}\n";
-  }
-
-  DaemonConfig load(const std::string& text) { return load_daemon_config(write(text)); }
-
-  // Expects load to fail at `line` (and `column`, unless 0) with `what` in the message.
-  std::string expect_error(const std::string& text, std::size_t line, const std::string& what,
-                           std::size_t column = 0) {
-    const std::string file = write(text);
-    try {
-      load_daemon_config(file);
-      ADD_FAILURE() << "accepted: " << what;
-    } catch (const FileError& e) {
-      EXPECT_EQ(e.line(), line) << e.what();
-      if (column != 0) {
-        EXPECT_EQ(e.column(), column) << e.what();
-      }
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-      EXPECT_EQ(std::string(e.what()).rfind(file, 0), 0U) << e.what();
-      return e.what();
-    }
-    return "";
-  }
-
-  fs::path dir_;
-  int counter_ = 0;
-};
 
 TEST_F(DaemonConfigTest, TheShippedExampleLoadsWithItsValues) {
   const std::string example =
@@ -104,6 +41,48 @@ TEST_F(DaemonConfigTest, TheShippedExampleLoadsWithItsValues) {
   EXPECT_FALSE(c.robot.holdon);
   ASSERT_EQ(c.udp_stream.senders.size(), 1U);
   EXPECT_EQ(c.udp_stream.senders[0].address, "127.0.0.1");
+}
+
+// The sensor cell: four CAN distance sensors as mpos-cellsim sends them, a camera, GPIO handshake.
+TEST_F(DaemonConfigTest, TheSensorCellExampleLoadsWithItsValues) {
+  const std::string example =
+      read_file(std::string(MPOS_SOURCE_DIR) + "/board/config/mposd.sensor-cell.example.yaml");
+  ASSERT_NE(example.find("/run/mpos/mposd.sock"), std::string::npos);
+  const DaemonConfig c =
+      load(replace_all(example, "/run/mpos/mposd.sock", (dir_ / "mposd.sock").string()));
+  ASSERT_EQ(c.signals.size(), 7U);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const SignalConfig& d = c.signals[i];
+    EXPECT_EQ(d.source, SourceKind::kCan) << d.name;
+    EXPECT_EQ(d.can.interface, "vcan0") << d.name;
+    EXPECT_EQ(d.can.layout.id.value, 0x181U + i) << d.name;
+    EXPECT_EQ(d.can.layout.byte_offset, 0) << d.name;
+    EXPECT_EQ(d.can.layout.length, 4) << d.name;
+    EXPECT_EQ(d.can.layout.order, socketcan::ByteOrder::kLittle) << d.name;
+    EXPECT_TRUE(d.can.layout.is_signed) << d.name;
+    EXPECT_DOUBLE_EQ(d.can.layout.scale, 0.001) << d.name;
+    EXPECT_EQ(d.can.unit, "mm") << d.name;
+  }
+  ASSERT_EQ(c.cameras.size(), 1U);
+  const v4l2::CameraConfig& cam = c.cameras[0].config;
+  EXPECT_EQ(cam.capture.device, "/dev/video0");
+  ASSERT_EQ(cam.features.size(), 2U);
+  EXPECT_EQ(cam.features[0].kind, v4l2::FeatureKind::kBlob);
+  EXPECT_EQ(cam.features[1].kind, v4l2::FeatureKind::kEdge);
+  EXPECT_EQ(cam.features[0].outputs[1].frame_index, 5U);  // hole_y
+  EXPECT_DOUBLE_EQ(cam.features[0].outputs[1].scale, 0.05);
+  EXPECT_EQ(cam.features[1].outputs[0].frame_index, 6U);  // edge_x
+  EXPECT_EQ(c.signals[4].camera.unit, "mm");
+  EXPECT_EQ(c.handshake.source, HandshakeSource::kGpio);
+  const gpiod::GpioHandshakeConfig& g = c.handshake.gpio;
+  EXPECT_EQ(g.line(HandshakeLine::kRequest).name, "mpos-request");
+  EXPECT_TRUE(g.line(HandshakeLine::kRequest).active_low);
+  EXPECT_EQ(g.request_debounce_ms, 5);
+  EXPECT_EQ(g.line(HandshakeLine::kDone).name, "mpos-done");
+  EXPECT_EQ(g.line(HandshakeLine::kFault).name, "mpos-fault");
+  EXPECT_EQ(g.line(HandshakeLine::kInTolerance).name, "mpos-in-tolerance");
+  EXPECT_EQ(g.line(HandshakeLine::kCameraTrigger).name, "mpos-camera-trigger");
+  EXPECT_TRUE(c.robot.request_tag.empty());
 }
 
 TEST_F(DaemonConfigTest, LeftOutKeysTakeTheDefaults) {
