@@ -1,6 +1,8 @@
 # mposd configuration: every key, its unit and its default. Keys left out take the default;
 # unknown keys are an error (a typo must not pass silently). Start with:
 #   mposd --config board/config/mposd.example.yaml
+# CAN and camera signals, `cameras:` and the GPIO handshake (`handshake:`) are shown with their
+# keys in board/config/mposd.sensor-cell.example.yaml.
 
 rt:
   require_rt: false        # true: any failed real-time set-up step stops the daemon (default false)

@@ -127,31 +127,27 @@ TEST_F(CameraConfigTest, LeftOutCameraKeysTakeTheDriversDefaults) {
 TEST_F(CameraConfigTest, BadCameraKeysAreRefusedNamingTheKeyAndLine) {
   const std::string one = control() + "cameras:\n  - ";
   const std::string feature = "features: [{name: b, kind: blob, roi: [0, 0, 8, 8]}]";
+  // Camera c on /dev/video0 with one blob, and `keys`.
+  const auto with = [&](const std::string& keys) {
+    return one + "{name: c, device: /dev/video0, " + keys + feature + "}\n";
+  };
   expect_error(control() + "cameras: {name: c}\n", 2, "'cameras': expected a list");
-  expect_error(one + "{name: c, device: /dev/video0, lens: 8, " + feature + "}\n", 3,
-               "unknown key 'cameras[0].lens'");
+  expect_error(with("lens: 8, "), 3, "unknown key 'cameras[0].lens'");
   expect_error(one + "{name: c, " + feature + "}\n", 3, "'cameras[0].device': missing");
   expect_error(one + "{name: 'c d', device: /dev/video0, " + feature + "}\n", 3,
                "is not made of [A-Za-z0-9_.-]+");
-  expect_error(one + "{name: c, device: /dev/video0, format: MJPG, " + feature + "}\n", 3,
-               "expected one of GREY, YUYV, found 'MJPG'");
-  expect_error(one + "{name: c, device: /dev/video0, width: 0, " + feature + "}\n", 3,
-               "'cameras[0].width': 0 is outside [1, 16384]");
-  expect_error(one + "{name: c, device: /dev/video0, buffers: 1, " + feature + "}\n", 3,
-               "'cameras[0].buffers'");
-  expect_error(one + "{name: c, device: /dev/video0, fps: -1, " + feature + "}\n", 3,
-               "'cameras[0].fps'");
-  expect_error(one + "{name: c, device: /dev/video0, frame_timeout_ms: 0, " + feature + "}\n", 3,
-               "'cameras[0].frame_timeout_ms'");
+  expect_error(with("format: MJPG, "), 3, "expected one of GREY, YUYV, found 'MJPG'");
+  expect_error(with("width: 0, "), 3, "'cameras[0].width': 0 is outside [1, 16384]");
+  expect_error(with("buffers: 1, "), 3, "'cameras[0].buffers'");
+  expect_error(with("fps: -1, "), 3, "'cameras[0].fps'");
+  expect_error(with("frame_timeout_ms: 0, "), 3, "'cameras[0].frame_timeout_ms'");
   expect_error(one + "{name: c, device: /dev/video0}\n", 3,
                "'cameras[0].features': expected a list");
   expect_error(one + "{name: c, device: /dev/video0, features: []}\n", 3, "1..8 features");
-  expect_error(one + "{name: c, device: /dev/video0, " + feature +
-                   "}\n  - {name: c, device: /dev/video1, " + feature + "}\n",
-               4, "camera 'c' is defined twice (first at ");
-  expect_error(one + "{name: c, device: /dev/video0, " + feature +
-                   "}\n  - {name: d, device: /dev/video0, " + feature + "}\n",
-               4, "is another camera's device too (at ");
+  expect_error(with("") + "  - {name: c, device: /dev/video1, " + feature + "}\n", 4,
+               "camera 'c' is defined twice (first at ");
+  expect_error(with("") + "  - {name: d, device: /dev/video0, " + feature + "}\n", 4,
+               "is another camera's device too (at ");
 }
 
 TEST_F(CameraConfigTest, BadFeatureKeysAreRefusedNamingTheKeyAndLine) {
@@ -161,26 +157,25 @@ TEST_F(CameraConfigTest, BadFeatureKeysAreRefusedNamingTheKeyAndLine) {
                           "    device: /dev/video0\n"
                           "    features:\n";
   const std::string f = "      - {name: f, ";
+  // Feature f (line 6) of `kind` on the ROI [0, 0, 8, 8], with `more` keys.
+  const auto feature = [&](const std::string& kind, const std::string& more) {
+    return cam + f + "kind: " + kind + ", roi: [0, 0, 8, 8]" + more + "}\n";
+  };
   expect_error(cam + f + "roi: [0, 0, 8, 8]}\n", 6, "'cameras[0].features[0].kind': missing");
   expect_error(cam + f + "kind: line, roi: [0, 0, 8, 8]}\n", 6, "expected one of blob, edge, gap");
   expect_error(cam + f + "kind: blob}\n", 6, "'cameras[0].features[0].roi': missing");
   expect_error(cam + f + "kind: blob, roi: [0, 0, 8]}\n", 6, "expected [x, y, width, height]");
   expect_error(cam + f + "kind: blob, roi: [0, 0, 8, 1.5]}\n", 6, "in whole px");
-  expect_error(cam + f + "kind: blob, roi: [0, 0, 8, 8], axis: y}\n", 6,
+  expect_error(feature("blob", ", axis: y"), 6,
                "'cameras[0].features[0].axis': only for kind: edge or gap");
-  expect_error(cam + f + "kind: edge, roi: [0, 0, 8, 8], threshold: 9}\n", 6,
+  expect_error(feature("edge", ", threshold: 9"), 6,
                "'cameras[0].features[0].threshold': only for kind: blob");
-  expect_error(cam + f + "kind: blob, roi: [0, 0, 8, 8], threshold: 300}\n", 6,
-               "300 is outside [0, 255]");
-  expect_error(cam + f + "kind: blob, roi: [0, 0, 8, 8], min_pixels: 0}\n", 6,
-               "'cameras[0].features[0].min_pixels'");
-  expect_error(cam + f + "kind: gap, roi: [0, 0, 8, 8], min_contrast: 0}\n", 6,
-               "'cameras[0].features[0].min_contrast'");
-  expect_error(cam + f + "kind: gap, roi: [0, 0, 8, 8], polarity: up}\n", 6,
-               "expected one of rising, falling");
-  expect_error(cam + f + "kind: gap, roi: [0, 0, 8, 8], axis: z}\n", 6, "expected one of x, y");
-  expect_error(cam + f + "kind: blob, roi: [0, 0, 8, 8], colour: red}\n", 6,
-               "unknown key 'cameras[0].features[0].colour'");
+  expect_error(feature("blob", ", threshold: 300"), 6, "300 is outside [0, 255]");
+  expect_error(feature("blob", ", min_pixels: 0"), 6, "'cameras[0].features[0].min_pixels'");
+  expect_error(feature("gap", ", min_contrast: 0"), 6, "'cameras[0].features[0].min_contrast'");
+  expect_error(feature("gap", ", polarity: up"), 6, "expected one of rising, falling");
+  expect_error(feature("gap", ", axis: z"), 6, "expected one of x, y");
+  expect_error(feature("blob", ", colour: red"), 6, "unknown key 'cameras[0].features[0].colour'");
   expect_error(
       cam + f + "kind: blob, roi: [0, 0, 8, 8]}\n" + f + "kind: edge, roi: [0, 0, 8, 8]}\n", 7,
       "feature 'f' is defined twice (first at ");
