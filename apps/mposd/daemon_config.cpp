@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
+#include <set>
 #include <span>
 #include <unordered_map>
 #include <utility>
@@ -21,6 +22,7 @@
 #include "mpos/rsi/limits.hpp"
 #include "mpos/rsi/reply_layout.hpp"
 #include "mpos/rsi/tag_set.hpp"
+#include "mpos/rt/acquisition_stage.hpp"
 #include "mpos/training/trace.hpp"
 #include "mpos/udp/signal_datagram.hpp"
 #include "mpos/udp/udp_signal_source.hpp"
@@ -342,6 +344,27 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
   }
 }
 
+// The signal sources start-up builds (the RSI tags, the UDP stream, the replay, one per CAN
+// interface, one per camera) fit the acquisition stage (rt::kMaxSources).
+void check_source_count(const MapReader& top, const DaemonConfig& cfg) {
+  std::set<SourceKind> shared;  // the RSI tags, the UDP stream, the replay: one source each
+  std::set<std::string> interfaces;
+  for (const SignalConfig& s : cfg.signals) {
+    if (s.source == SourceKind::kCan) {
+      interfaces.insert(s.can.interface);
+    } else if (s.source != SourceKind::kCamera) {
+      shared.insert(s.source);
+    }
+  }
+  const std::size_t sources = shared.size() + interfaces.size() + cfg.cameras.size();
+  if (sources > rt::kMaxSources) {
+    top.fail_key("signals", "they need " + std::to_string(sources) +
+                                " signal sources (one per CAN interface, one per camera, the RSI "
+                                "tags, the UDP stream, the replay); at most " +
+                                std::to_string(rt::kMaxSources));
+  }
+}
+
 // The replay trace as start-up loads it (read_trace, then TraceReplaySource, which wants every
 // column the signals name).
 void check_replay(const MapReader& top, const DaemonConfig& cfg) {
@@ -562,6 +585,7 @@ DaemonConfig load_daemon_config(const std::string& file) {
   read_cameras(top, cfg);
   read_signals(top, cfg);
   check_cameras(top, cfg);
+  check_source_count(top, cfg);
   check_replay(top, cfg);
   read_udp_stream(top, cfg);
   top.optional("model", cfg.model);

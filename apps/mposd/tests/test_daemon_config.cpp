@@ -500,6 +500,18 @@ TEST_F(DaemonConfigTest, ACanSignalReadsItsFrameLayoutAndRequest) {
   EXPECT_NE(c.signals[1].where.find("signals[1] 'd2'"), std::string::npos) << c.signals[1].where;
 }
 
+// Each CAN interface is a signal source of its own; the acquisition stage takes 8.
+TEST_F(DaemonConfigTest, RefusesMoreSignalSourcesThanTheAcquisitionTakes) {
+  std::string signals = control() + "signals:\n";
+  for (int i = 0; i < 8; ++i) {
+    signals += "  - {name: d" + std::to_string(i) + ", source: can, interface: can" +
+               std::to_string(i) + ", id: 1}\n";
+  }
+  EXPECT_EQ(load(signals).signals.size(), 8U);
+  expect_error(signals + "  - {name: d8, source: can, interface: can8, id: 1}\n", 3,
+               "'signals': they need 9 signal sources");
+}
+
 TEST_F(DaemonConfigTest, BadCanSignalsAreRefusedNamingTheKeyAndLine) {
   const std::string head = control() + "signals:\n";
   expect_error(head + "  - {name: d1, source: can, id: 0x181}\n", 3, "'signals[0].interface'");
