@@ -181,7 +181,7 @@ void read_camera_signal(const MapReader& r, std::size_t index, DaemonConfig& cfg
   v4l2::CameraConfig& c = cam->config;
   if (!r.has("feature")) {
     r.fail_key("feature",
-               "missing (required for source: camera): one of camera '" + camera + "''s features");
+               "missing (required for source: camera): a feature of camera '" + camera + "'");
   }
   r.required("feature", feature);
   const auto feat = std::find_if(c.features.begin(), c.features.end(),
