@@ -5,13 +5,16 @@
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
+#include <set>
 #include <span>
 #include <unordered_map>
 #include <utility>
 
 #include "active_model_builder.hpp"
+#include "camera_config_reader.hpp"
 #include "can_signal_config.hpp"
 #include "control_socket.hpp"
+#include "handshake_config_reader.hpp"
 #include "mpos/hal/robot_link.hpp"
 #include "mpos/hal/signal_frame.hpp"
 #include "mpos/net/udp_socket.hpp"
@@ -19,6 +22,7 @@
 #include "mpos/rsi/limits.hpp"
 #include "mpos/rsi/reply_layout.hpp"
 #include "mpos/rsi/tag_set.hpp"
+#include "mpos/rt/acquisition_stage.hpp"
 #include "mpos/training/trace.hpp"
 #include "mpos/udp/signal_datagram.hpp"
 #include "mpos/udp/udp_signal_source.hpp"
@@ -247,9 +251,11 @@ MapReader signal_reader(const YAML::Node& node, const std::string& file, std::st
           file,
           std::move(path),
           {"name", "source", "tag", "channel", "column", "min", "max", "timeout_ms", "max_jump",
-           // source: can (can_signal_config.hpp)
+           // source: can (can_signal_config.hpp); scale, offset and unit also source: camera
            "interface", "id", "extended", "fd", "byte", "bytes", "byte_order", "signed", "scale",
-           "offset", "unit", "request"}};
+           "offset", "unit", "request",
+           // source: camera (camera_config_reader.hpp)
+           "camera", "feature", "output"}};
 }
 
 void read_signals(const MapReader& top, DaemonConfig& cfg) {
@@ -279,16 +285,25 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
                              r.where(first->second) + ")");
     }
     if (!r.has("source")) {
-      r.fail_key("source", "missing (required: rsi, udp, replay or can)");
+      r.fail_key("source", "missing (required: rsi, udp, replay, can or camera)");
     }
-    static constexpr std::array<SourceKind, 4> kKinds = {
-        SourceKind::kRsiTag, SourceKind::kUdpStream, SourceKind::kReplay, SourceKind::kCan};
-    s.source = kKinds[r.choice("source", {"rsi", "udp", "replay", "can"}, 0)];
+    static constexpr std::array<SourceKind, 5> kKinds = {
+        SourceKind::kRsiTag, SourceKind::kUdpStream, SourceKind::kReplay, SourceKind::kCan,
+        SourceKind::kCamera};
+    s.source = kKinds[r.choice("source", {"rsi", "udp", "replay", "can", "camera"}, 0)];
     s.where = r.where(list[i]) + ": " + path + " '" + s.name + "'";
     if (s.source == SourceKind::kCan) {
       read_can_signal(r, s.can);
     } else {
-      refuse_can_keys(r);
+      r.refuse(kCanSignalKeys, "only for source: can");
+    }
+    if (s.source == SourceKind::kCamera) {
+      read_camera_signal(r, i, cfg, s);
+    } else {
+      r.refuse(kCameraSignalKeys, "only for source: camera");
+    }
+    if (s.source != SourceKind::kCan && s.source != SourceKind::kCamera) {
+      r.refuse(kScaledSignalKeys, "only for source: can or camera");
     }
     if (s.source == SourceKind::kRsiTag) {
       r.required("tag", s.tag);
@@ -329,6 +344,27 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
       r.fail_key("max_jump", "must be positive (leave it out for no plausibility bound)");
     }
     cfg.signals.push_back(s);
+  }
+}
+
+// The signal sources start-up builds (the RSI tags, the UDP stream, the replay, one per CAN
+// interface, one per camera) fit the acquisition stage (rt::kMaxSources).
+void check_source_count(const MapReader& top, const DaemonConfig& cfg) {
+  std::set<SourceKind> shared;  // the RSI tags, the UDP stream, the replay: one source each
+  std::set<std::string> interfaces;
+  for (const SignalConfig& s : cfg.signals) {
+    if (s.source == SourceKind::kCan) {
+      interfaces.insert(s.can.interface);
+    } else if (s.source != SourceKind::kCamera) {
+      shared.insert(s.source);
+    }
+  }
+  const std::size_t sources = shared.size() + interfaces.size() + cfg.cameras.size();
+  if (sources > rt::kMaxSources) {
+    top.fail_key("signals", "they need " + std::to_string(sources) +
+                                " signal sources (one per CAN interface, one per camera, the RSI "
+                                "tags, the UDP stream, the replay); at most " +
+                                std::to_string(rt::kMaxSources));
   }
 }
 
@@ -536,18 +572,23 @@ DaemonConfig load_daemon_config(const std::string& file) {
   DaemonConfig cfg;
   cfg.file = file;
   const YAML::Node root = load_yaml(file);
-  const MapReader top(root, file, "",
-                      {"rt", "robot", "acquisition_hz", "signals", "udp_stream", "replay", "model",
-                       "controller", "limits", "positioning", "training", "telemetry", "control"});
+  const MapReader top(
+      root, file, "",
+      {"rt", "robot", "handshake", "acquisition_hz", "cameras", "signals", "udp_stream", "replay",
+       "model", "controller", "limits", "positioning", "training", "telemetry", "control"});
   read_rt(top, cfg.rt);
   read_robot(top, cfg.robot);
+  read_handshake(top, cfg);
   top.optional("acquisition_hz", cfg.acquisition_hz, 1.0, 10000.0);
   if (top.has("replay")) {
     const MapReader r(top.child("replay"), file, "replay", {"trace", "loop"});
     r.required("trace", cfg.replay.trace);
     r.optional("loop", cfg.replay.loop);
   }
+  read_cameras(top, cfg);
   read_signals(top, cfg);
+  check_cameras(top, cfg);
+  check_source_count(top, cfg);
   check_replay(top, cfg);
   read_udp_stream(top, cfg);
   top.optional("model", cfg.model);
