@@ -24,7 +24,7 @@ add_library(mposd_core STATIC
   yaml_reader.cpp)
 target_include_directories(mposd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mposd_core
-  PUBLIC mpos_control mpos_training mpos_hal mpos_rt mpos_rt_stages mpos_rsi_link mpos_udp mpos_replay mpos_socketcan mpos_v4l2 mpos_gpiod yaml-cpp
+  PUBLIC mpos_control mpos_training mpos_hal mpos_rt mpos_rt_stages mpos_rsi_link mpos_udp mpos_replay mpos_socketcan mpos_v4l2 mpos_gpiod mpos_gpiod_libgpiod yaml-cpp
          nlohmann_json::nlohmann_json mpos_telemetry
   PRIVATE mpos_warnings)
 

@@ -137,6 +137,16 @@ Daemon::Daemon(config::DaemonConfig cfg)
   pc.request_tag = output_index(cfg_.robot.input_tags, cfg_.robot.request_tag);
   pc.rsi.request_input = pc.request_tag;
   pipeline_ = std::make_unique<rt::Pipeline>(pc, *link_, acquisition_);
+  if (cfg_.handshake.source == config::HandshakeSource::kGpio) {
+    handshake_ = std::make_unique<gpiod::GpioHandshake>(cfg_.handshake.gpio,
+                                                        gpiod::make_libgpiod_backend());
+    try {
+      handshake_->start();
+    } catch (const DeviceError& e) {
+      throw DeviceError(cfg_.handshake.where + ": " + e.what());
+    }
+    pipeline_->use_handshake(*handshake_);
+  }
 
   bool any_rsi = false;
   for (std::size_t i = 0; i < cfg_.signals.size(); ++i) {
@@ -346,6 +356,9 @@ int Daemon::run(const std::atomic<bool>& stop) {
     poll_training();
     poll_signal_mask();
     sources_->service(monotonic_ns());
+    if (handshake_) {
+      handshake_->service(monotonic_ns());
+    }
     publish_telemetry();
   }
   // The robot gets zero corrections (relative) or the held offset (absolute) until it stops.
@@ -361,6 +374,9 @@ int Daemon::run(const std::atomic<bool>& stop) {
             << " late, " << c.lost.load() << " lost, " << c.malformed.load() << " malformed, "
             << c.foreign.load() << " foreign)\n";
   sources_->stop();
+  if (handshake_) {
+    handshake_->stop();
+  }
   if (const udp::UdpSignalSource* udp = sources_->udp()) {
     const udp::StreamCounters& u = udp->counters();
     std::cerr << "mposd: UDP stream: " << u.datagrams.load() << " datagrams (" << u.lost.load()

@@ -17,6 +17,8 @@
 #include "log_throttle.hpp"
 #include "mpos/rsi/udp_rsi_link.hpp"
 #include "mpos/rt/pipeline.hpp"
+#include "mpos/gpiod/gpio_handshake.hpp"
+#include "mpos/gpiod/libgpiod_backend.hpp"
 #include "signal_sources.hpp"
 #include "telemetry_bridge.hpp"
 #include "training_session.hpp"
@@ -69,6 +71,7 @@ class Daemon {
   std::unique_ptr<rt::Pipeline> pipeline_;
   std::unique_ptr<rt::RsiTagSource> rsi_tags_;
   std::unique_ptr<SignalSources> sources_;
+  std::unique_ptr<gpiod::GpioHandshake> handshake_;  // handshake.source: gpio
   std::unique_ptr<ControlSocket> control_;
   std::string model_path_;
   std::uint64_t model_version_ = 0;

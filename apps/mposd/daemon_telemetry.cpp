@@ -109,6 +109,9 @@ telemetry::StatusRecord Daemon::status_record() {
   if (const rt::RsiTagSource* tags = pipeline_->rsi_tags()) {
     s.sources.push_back(source_status(*tags));
   }
+  if (handshake_) {
+    s.sources.push_back(device_status(*handshake_, {}));  // the handshake lines: health only
+  }
   for (std::size_t i = 0; i < acquisition_.source_count(); ++i) {
     const SignalSource& source = acquisition_.source(i);
     s.sources.push_back(source_status(source));

@@ -154,11 +154,16 @@ void SignalSources::stop() noexcept {
 }
 
 telemetry::SourceStatus source_status(const SignalSource& source) {
+  return device_status(source, source.source_counters());
+}
+
+telemetry::SourceStatus device_status(const DeviceLifecycle& device,
+                                      const SourceCounters& counts) {
   telemetry::SourceStatus s;
-  s.kind = std::string(source.kind());
-  s.counters = source.source_counters();
-  s.device = std::string(source.device());
-  const DeviceHealth h = source.health();
+  s.kind = std::string(device.kind());
+  s.counters = counts;
+  s.device = std::string(device.device());
+  const DeviceHealth h = device.health();
   s.state = to_string(h.state);
   s.errors = h.errors;
   s.reopens = h.reopens;

@@ -41,5 +41,7 @@ class SignalSources {
 
 // A source's counts and device health as status and DDS show them.
 telemetry::SourceStatus source_status(const SignalSource& source);
+// Any device's (the handshake lines too), with the counts given.
+telemetry::SourceStatus device_status(const DeviceLifecycle& device, const SourceCounters& counts);
 
 }  // namespace mpos::daemon

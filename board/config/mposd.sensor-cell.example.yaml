@@ -56,7 +56,7 @@ signals:                    # the signals, in order; at most 64
   - name: d1
     source: can             # rsi, udp, replay, can or camera
     interface: vcan0        # can: the CAN interface (required)
-    id: 0x181               # can: the frame's id, 0..0x7FF (extended: true for 29 bits) (required)
+    id: 0x180               # can: the frame's id, 0..0x7FF (extended: true for 29 bits) (required)
     byte: 0                 # can: first byte of the value (default 0)
     bytes: 4                # can: its length, 1..8 bytes (default 2)
     byte_order: little      # can: little or big (default little)
@@ -67,11 +67,11 @@ signals:                    # the signals, in order; at most 64
     min: 20.0               # valid range, signal units (default none)
     max: 150.0
     timeout_ms: 50          # a value older than this is invalid, ms (default 100)
-  - {name: d2, source: can, interface: vcan0, id: 0x182, bytes: 4, signed: true, scale: 0.001,
+  - {name: d2, source: can, interface: vcan0, id: 0x181, bytes: 4, signed: true, scale: 0.001,
      unit: mm, min: 20.0, max: 150.0, timeout_ms: 50}
-  - {name: d3, source: can, interface: vcan0, id: 0x183, bytes: 4, signed: true, scale: 0.001,
+  - {name: d3, source: can, interface: vcan0, id: 0x182, bytes: 4, signed: true, scale: 0.001,
      unit: mm, min: 20.0, max: 150.0, timeout_ms: 50}
-  - {name: d4, source: can, interface: vcan0, id: 0x184, bytes: 4, signed: true, scale: 0.001,
+  - {name: d4, source: can, interface: vcan0, id: 0x183, bytes: 4, signed: true, scale: 0.001,
      unit: mm, min: 20.0, max: 150.0, timeout_ms: 50}
   - name: hole_x
     source: camera

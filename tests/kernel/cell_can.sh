@@ -12,8 +12,16 @@
 #
 # Usage: cell_can.sh BIN_DIR   (a directory with mposd, mpos and mpos-cellsim)
 #        cell_can.sh MPOSD MPOS MPOS_CELLSIM   (tests.list: the tier copies each into the image)
+#        cell_can.sh --gpio-handshake …   the robot program's handshake on the gpio-sim lines
+#          instead of RSI tags: this script raises mpos-request (pull-up), waits for mpos-done,
+#          and lowers it again, as a PLC would.
 # Prints each step and a last line `cell_can: PASS` or `cell_can: FAIL: why`; exit 0 / 1.
 
+handshake=rsi
+if [ "${1:-}" = --gpio-handshake ]; then
+  handshake=gpio
+  shift
+fi
 bin=${1:-}
 # Given the programs themselves (all in one directory, as the build puts them): their directory.
 [ -f "$bin" ] && bin=$(dirname "$bin")
@@ -89,6 +97,24 @@ for i in 0 1 2 3; do
      min: 20, max: 150, timeout_ms: 50, max_jump: 2}
 "
 done
+if [ "$handshake" = gpio ]; then
+  robot_tags=""
+  handshake_yaml="handshake:
+  source: gpio
+  gpio:
+    request: {line: mpos-request, debounce_ms: 2}
+    done: {line: mpos-done}
+    fault: {line: mpos-fault}
+    in_tolerance: {line: mpos-in-tolerance}
+    camera_trigger: {line: mpos-camera-trigger}"
+else
+  robot_tags="  input_tags: [In.i1]
+  status_tag: DiO
+  done_tag: Out.o1
+  fault_tag: Out.o2
+  request_tag: In.i1"
+  handshake_yaml=""
+fi
 cat >"$tmp/mposd.yaml" <<YAML
 # written by tests/kernel/cell_can.sh
 rt: {lock_memory: false, cpu_dma_latency: false}
@@ -100,11 +126,7 @@ robot:
   correction_mode: relative
   holdon: false
   dofs: [X, Y, Z, A]
-  input_tags: [In.i1]
-  status_tag: DiO
-  done_tag: Out.o1
-  fault_tag: Out.o2
-  request_tag: In.i1
+$robot_tags
 signals:
 ${signals}controller: {kind: predictive}
 positioning: {tolerance_mm: 0.01, tolerance_deg: 0.01, hold_ms: 120, timeout_s: 20}
@@ -117,6 +139,7 @@ training:
   directory: $tmp/training
 telemetry: {enabled: false}
 control: {socket: $tmp/mposd.sock}
+$handshake_yaml
 YAML
 
 step "starting mposd (signals s1..s4 from $can, ids 0x180..0x183)"
@@ -149,6 +172,49 @@ mpos train >"$tmp/train.out" 2>&1
 rc=$?
 sed 's/^/  /' "$tmp/train.out"
 [ $rc -eq 0 ] || fail_with_logs "mpos train exited $rc"
+
+if [ "$handshake" = gpio ]; then
+  sim=${MPOS_GPIO_SIM_DIR:?the kernel tier sets MPOS_GPIO_SIM_DIR}
+  line() { cat "$sim/sim_gpio$1/value"; } # 0 request, 1 done, 2 fault, 3 in-tolerance
+  # wait_line N LEVEL SECONDS: until line N reads LEVEL.
+  wait_line() {
+    tries=0
+    while [ "$(line "$1")" != "$2" ]; do
+      tries=$((tries + 1))
+      [ $tries -le $(($3 * 20)) ] || return 1
+      sleep 0.05
+    done
+  }
+  step "positioning part ($part): request raised on the gpio-sim line mpos-request"
+  # shellcheck disable=SC2086 # the part is six words
+  cell part $part >/dev/null || fail_with_logs "cellsim part refused"
+  echo pull-up >"$sim/sim_gpio0/pull"
+  wait_line 1 1 30 || fail_with_logs "mpos-done never rose (fault line: $(line 2))"
+  cell status >"$tmp/cell_status.json" || fail_with_logs "cellsim status"
+  step "mpos-done high; fault $(line 2), in-tolerance $(line 3)"
+  [ "$(line 2)" = 0 ] || fail_with_logs "mpos-fault is high"
+  awk -v tol="$tolerance_mm" '
+    function value(line) { sub(/^[^:]*: */, "", line); sub(/,$/, "", line); return line }
+    function abs(x) { return x < 0 ? -x : x }
+    /^  "true_error": \{/ { in_error = 1; next }
+    in_error && /^  \}/ { in_error = 0 }
+    in_error && /^    "[XYZ]": / { d = $1; gsub(/[":]/, "", d); e[d] = value($0) }
+    END {
+      printf "cell_can: true error X %s Y %s Z %s mm\n", e["X"], e["Y"], e["Z"]
+      ok = ("X" in e) && ("Y" in e) && ("Z" in e)
+      for (d in e) if (e[d] == "null" || abs(e[d] + 0) >= tol) ok = 0
+      exit ok ? 0 : 1
+    }' "$tmp/cell_status.json" || fail_with_logs "the true error is not below $tolerance_mm mm"
+  step "request lowered: mpos-done must fall"
+  echo pull-down >"$sim/sim_gpio0/pull"
+  wait_line 1 0 10 || fail_with_logs "mpos-done stayed high after the request fell"
+  mpos status >"$tmp/mposd_status.json" 2>&1
+  grep -q '^  "state": "idle"' "$tmp/mposd_status.json" ||
+    fail_with_logs "mposd is not idle after the hand-back"
+  grep -q '"kind": "gpio"' "$tmp/mposd_status.json" || fail_with_logs "status lists no gpio device"
+  echo "cell_can: PASS (GPIO handshake)"
+  exit 0
+fi
 
 step "positioning part ($part) through the robot program"
 # shellcheck disable=SC2086 # the part is six words

@@ -55,7 +55,7 @@ TEST_F(DaemonConfigTest, TheSensorCellExampleLoadsWithItsValues) {
     const SignalConfig& d = c.signals[i];
     EXPECT_EQ(d.source, SourceKind::kCan) << d.name;
     EXPECT_EQ(d.can.interface, "vcan0") << d.name;
-    EXPECT_EQ(d.can.layout.id.value, 0x181U + i) << d.name;
+    EXPECT_EQ(d.can.layout.id.value, 0x180U + i) << d.name;  // as mpos-cellsim sends sensor i
     EXPECT_EQ(d.can.layout.byte_offset, 0) << d.name;
     EXPECT_EQ(d.can.layout.length, 4) << d.name;
     EXPECT_EQ(d.can.layout.order, socketcan::ByteOrder::kLittle) << d.name;
