@@ -52,7 +52,14 @@ def main():
                 if t > 1.0:
                     errors.append(cell.cell("status")["true_error"]["X"])
                 time.sleep(0.005)
+            st = cell.status()
             cell.mpos("stop")
+            if st["state"] != "tracking":
+                print(f"mposd stopped tracking: state {st['state']}, fault {st['fault']} "
+                      f"{st.get('fault_detail', '')}")
+                for log in ("mposd.log", "cellsim.log"):
+                    with open(os.path.join(tmp, log)) as f:
+                        print(f"--- {log}, last lines:\n" + "".join(f.readlines()[-8:]))
             print(f"tracking at {a.speed_mm_s} mm/s: true error X over the last 2 s mean "
                   f"{statistics.mean(errors):+.4f} mm, worst {max(map(abs, errors)):.4f} mm "
                   f"({len(errors)} samples); one cycle of dead time is "

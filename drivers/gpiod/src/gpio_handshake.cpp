@@ -64,15 +64,15 @@ std::string chips_text(const LineSearch& search) {
 void check_config(const GpioHandshakeConfig& config) {
   if (config.request_debounce_ms < 0 || config.request_debounce_ms > kMaxDebounceMs) {
     throw std::invalid_argument(
-        "handshake.request.debounce_ms: " + std::to_string(config.request_debounce_ms) +
+        "handshake.gpio.request.debounce_ms: " + std::to_string(config.request_debounce_ms) +
         " is outside 0.." + std::to_string(kMaxDebounceMs));
   }
   if (config.request_debounce_ms > 0 && config.line(HandshakeLine::kRequest).name.empty()) {
     throw std::invalid_argument(
-        "handshake.request.debounce_ms is set but handshake.request.name is not");
+        "handshake.gpio.request.debounce_ms is set but handshake.gpio.request.line is not");
   }
   if (config.consumer.empty()) {
-    throw std::invalid_argument("handshake.consumer must not be empty");
+    throw std::invalid_argument("handshake.gpio.consumer must not be empty");
   }
   std::set<std::string> seen;
   for (HandshakeLine line : kAllHandshakeLines) {

@@ -179,9 +179,9 @@ std::string config_error(const GpioHandshakeConfig& config) {
 TEST(GpioHandshakeConfig, ADebounceOutOfRangeNamesTheKey) {
   GpioHandshakeConfig config = all_lines_config();
   config.request_debounce_ms = -1;
-  EXPECT_THAT(config_error(config), HasSubstr("handshake.request.debounce_ms: -1 is outside"));
+  EXPECT_THAT(config_error(config), HasSubstr("handshake.gpio.request.debounce_ms: -1 is outside"));
   config.request_debounce_ms = kMaxDebounceMs + 1;
-  EXPECT_THAT(config_error(config), HasSubstr("handshake.request.debounce_ms"));
+  EXPECT_THAT(config_error(config), HasSubstr("handshake.gpio.request.debounce_ms"));
   config.request_debounce_ms = kMaxDebounceMs;
   EXPECT_EQ(config_error(config), "(accepted)");
 }
@@ -190,7 +190,7 @@ TEST(GpioHandshakeConfig, ADebounceWithoutARequestLineIsAMistake) {
   GpioHandshakeConfig config = all_lines_config();
   config.line(HandshakeLine::kRequest).name.clear();
   config.request_debounce_ms = 5;
-  EXPECT_THAT(config_error(config), HasSubstr("handshake.request.name is not"));
+  EXPECT_THAT(config_error(config), HasSubstr("handshake.gpio.request.line is not"));
 }
 
 TEST(GpioHandshakeConfig, OneLineForTwoHandshakeLinesIsRefused) {
@@ -210,7 +210,7 @@ TEST(GpioHandshakeConfig, ANameNoKernelLineCanHaveIsRefused) {
 TEST(GpioHandshakeConfig, AnEmptyConsumerIsRefused) {
   GpioHandshakeConfig config = all_lines_config();
   config.consumer.clear();
-  EXPECT_THAT(config_error(config), HasSubstr("handshake.consumer"));
+  EXPECT_THAT(config_error(config), HasSubstr("handshake.gpio.consumer"));
 }
 
 TEST(GpioHandshakeConfig, ABackendIsNeeded) {

@@ -22,7 +22,7 @@
 
 namespace mpos::gpiod {
 
-// One handshake line (config: handshake.<line>.name, handshake.<line>.active_low).
+// One handshake line (config: handshake.gpio.<line>.line, handshake.gpio.<line>.active_low).
 struct GpioLineConfig {
   std::string name;         // the line's name as gpioinfo shows it; empty: line not used
   bool active_low = false;  // logical high is a low wire (sinking opto-isolated I/O)
@@ -30,7 +30,7 @@ struct GpioLineConfig {
 
 struct GpioHandshakeConfig {
   std::array<GpioLineConfig, kHandshakeLines> lines{};  // indexed by HandshakeLine
-  std::int64_t request_debounce_ms = 0;                 // handshake.request.debounce_ms; 0: none
+  std::int64_t request_debounce_ms = 0;                 // handshake.gpio.request.debounce_ms; 0: none
   std::string consumer = "mposd";                       // the owner gpioinfo shows on our lines
 
   GpioLineConfig& line(HandshakeLine l) { return lines[static_cast<std::size_t>(l)]; }
