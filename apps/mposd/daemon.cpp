@@ -138,8 +138,8 @@ Daemon::Daemon(config::DaemonConfig cfg)
   pc.rsi.request_input = pc.request_tag;
   pipeline_ = std::make_unique<rt::Pipeline>(pc, *link_, acquisition_);
   if (cfg_.handshake.source == config::HandshakeSource::kGpio) {
-    handshake_ = std::make_unique<gpiod::GpioHandshake>(cfg_.handshake.gpio,
-                                                        gpiod::make_libgpiod_backend());
+    handshake_ =
+        std::make_unique<gpiod::GpioHandshake>(cfg_.handshake.gpio, gpiod::make_libgpiod_backend());
     try {
       handshake_->start();
     } catch (const DeviceError& e) {

@@ -157,8 +157,7 @@ telemetry::SourceStatus source_status(const SignalSource& source) {
   return device_status(source, source.source_counters());
 }
 
-telemetry::SourceStatus device_status(const DeviceLifecycle& device,
-                                      const SourceCounters& counts) {
+telemetry::SourceStatus device_status(const DeviceLifecycle& device, const SourceCounters& counts) {
   telemetry::SourceStatus s;
   s.kind = std::string(device.kind());
   s.counters = counts;

@@ -9,9 +9,9 @@
 #include <array>
 #include <cerrno>
 #include <cstdint>
+#include <fstream>
 #include <future>
 #include <memory>
-#include <fstream>
 #include <mutex>
 #include <system_error>
 #include <utility>

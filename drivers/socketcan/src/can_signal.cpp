@@ -39,7 +39,8 @@ std::string check(const CanSignalLayout& l) {
 }
 
 bool decode(const CanSignalLayout& l, std::span<const std::uint8_t> data, double& value) noexcept {
-  if (static_cast<std::size_t>(l.byte_offset) + l.length > data.size()) {
+  if (l.length < 1 || l.length > 8 ||
+      static_cast<std::size_t>(l.byte_offset) + l.length > data.size()) {
     return false;
   }
   std::uint64_t raw = 0;
@@ -61,7 +62,8 @@ bool decode(const CanSignalLayout& l, std::span<const std::uint8_t> data, double
 }
 
 bool encode(const CanSignalLayout& l, double value, std::span<std::uint8_t> data) noexcept {
-  if (static_cast<std::size_t>(l.byte_offset) + l.length > data.size()) {
+  if (l.length < 1 || l.length > 8 ||
+      static_cast<std::size_t>(l.byte_offset) + l.length > data.size()) {
     return false;
   }
   const double counts = std::round((value - l.offset) / l.scale);

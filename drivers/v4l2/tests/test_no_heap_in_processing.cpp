@@ -1,7 +1,7 @@
 // The camera's processing thread and the RT poll() touch no heap once running: every heap call
-// of this binary goes through tests/support/heap_counter.hpp, which counts only on threads that opted in
-// (the processing thread from its loop entry hook; the test thread around poll()). 600 YUYV
-// frames with every fault path in between must count 0.
+// of this binary goes through tests/support/heap_counter.hpp, which counts only on threads that
+// opted in (the processing thread from its loop entry hook; the test thread around poll()). 600
+// YUYV frames with every fault path in between must count 0.
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include <memory>
 
 #include "camera_fixtures.hpp"
+#include "heap_counter.hpp"
 #include "mpos/v4l2/camera_signal_source.hpp"
 #include "mpos/v4l2/fake_frame_source.hpp"
-#include "heap_counter.hpp"
 #include "wait_for.hpp"
 
 namespace {

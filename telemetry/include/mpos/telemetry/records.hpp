@@ -144,7 +144,7 @@ struct RobotStatus {
 struct SourceStatus {
   std::string kind;
   SourceCounters counters;
-  std::string device;         // "can0", "/dev/video0"; "" for a source with none
+  std::string device;          // "can0", "/dev/video0"; "" for a source with none
   std::string state = "open";  // open, lost (retried), closed (a reopen failed; retried)
   std::uint64_t errors = 0;    // device problems noted (error frames, timeouts, failed reads)
   std::uint64_t reopens = 0;

@@ -30,8 +30,8 @@ struct GpioLineConfig {
 
 struct GpioHandshakeConfig {
   std::array<GpioLineConfig, kHandshakeLines> lines{};  // indexed by HandshakeLine
-  std::int64_t request_debounce_ms = 0;                 // handshake.gpio.request.debounce_ms; 0: none
-  std::string consumer = "mposd";                       // the owner gpioinfo shows on our lines
+  std::int64_t request_debounce_ms = 0;  // handshake.gpio.request.debounce_ms; 0: none
+  std::string consumer = "mposd";        // the owner gpioinfo shows on our lines
 
   GpioLineConfig& line(HandshakeLine l) { return lines[static_cast<std::size_t>(l)]; }
   const GpioLineConfig& line(HandshakeLine l) const { return lines[static_cast<std::size_t>(l)]; }

@@ -27,7 +27,8 @@ struct CanSignalLayout {
 // "" when the layout is usable, else what is wrong with it ("length 9 is outside 1..8").
 std::string check(const CanSignalLayout& layout);
 
-// The value of `layout` in `data`; false when the frame is too short to hold it. Never allocates.
+// The value of `layout` in `data`; false when the frame is too short to hold it (or the layout
+// fails check()). Never allocates.
 bool decode(const CanSignalLayout& layout, std::span<const std::uint8_t> data,
             double& value) noexcept;
 
