@@ -12,19 +12,15 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 
 #include "can_test_frames.hpp"
+#include "mpos/hal/clock.hpp"
 #include "mpos/socketcan/raw_can_port.hpp"
 
 namespace mpos::socketcan {
 namespace {
 
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using mpos::monotonic_ns;
 
 bool have_interface(const char* name) { return if_nametoindex(name) != 0; }
 
@@ -82,15 +78,15 @@ TEST(SocketCanDevice, FramesOnVcanAreDecodedWithKernelStampsAndOnlyConfiguredIds
   ASSERT_TRUE(tx.opened) << tx.problem;
   const CanSignalLayout d1 = test::distance_u16(0);
   const CanSignalLayout d2 = test::distance_u16(2);
-  const std::int64_t before = now_ns();
+  const std::int64_t before = monotonic_ns();
   CanMessage other = test::frame_with(d1, 1.0);
   other.id = {0x182, false};  // not configured: the kernel filter keeps it away
   ASSERT_EQ(tx.port.write(other), 0);
   ASSERT_EQ(tx.port.write(test::frame_with(d1, 55.55, &d2, 66.66)), 0);
   ASSERT_EQ(tx.port.write(test::frame_with(test::distance_s32_extended(), -7.25)), 0);
   SignalFrame frame = empty_frame(3);
-  source->poll(now_ns(), frame);
-  const std::int64_t after = now_ns();
+  source->poll(monotonic_ns(), frame);
+  const std::int64_t after = monotonic_ns();
   EXPECT_NEAR(frame.values[0], 55.55, 1e-9);
   EXPECT_NEAR(frame.values[1], 66.66, 1e-9);
   EXPECT_NEAR(frame.values[2], -7.25, 1e-9);
@@ -126,7 +122,7 @@ TEST(SocketCanDevice, CanFdFramesCarrySignalsPastByteEight) {
   encode(l, -3.1416, std::span<std::uint8_t>(m.data.data(), m.length));
   ASSERT_EQ(tx.port.write(m), 0);
   SignalFrame frame = empty_frame(1);
-  source->poll(now_ns(), frame);
+  source->poll(monotonic_ns(), frame);
   EXPECT_EQ(frame.state[0], SignalState::kValid);
   EXPECT_NEAR(frame.values[0], -3.1416, 1e-9);
 }
@@ -151,17 +147,17 @@ TEST(SocketCanDevice, ErrorFramesAndBusOffInvalidateTheSignals) {
   const CanSignalLayout d1 = test::distance_u16(0);
   ASSERT_EQ(tx.port.write(test::frame_with(d1, 40.0)), 0);
   SignalFrame frame = empty_frame(3);
-  source->poll(now_ns(), frame);
+  source->poll(monotonic_ns(), frame);
   ASSERT_EQ(frame.state[0], SignalState::kValid);
   ASSERT_EQ(tx.port.write(test::error_frame(CAN_ERR_PROT)), 0);
-  source->poll(now_ns(), frame);
+  source->poll(monotonic_ns(), frame);
   EXPECT_EQ(frame.state[0], SignalState::kSourceError);
   EXPECT_NE(std::string(source->health().last_problem.what).find("protocol"), std::string::npos);
   ASSERT_EQ(tx.port.write(test::error_frame(CAN_ERR_BUSOFF)), 0);
-  source->poll(now_ns(), frame);
+  source->poll(monotonic_ns(), frame);
   EXPECT_TRUE(source->bus_off());
   ASSERT_EQ(tx.port.write(test::frame_with(d1, 41.0)), 0);
-  source->poll(now_ns(), frame);
+  source->poll(monotonic_ns(), frame);
   EXPECT_FALSE(source->bus_off());
   EXPECT_EQ(frame.state[0], SignalState::kValid);
 }
@@ -172,18 +168,18 @@ TEST(SocketCanDevice, AnInterfaceTakenDownIsLostAndReopenedWhenItIsBack) {
   source->start();
   SignalFrame frame = empty_frame(3);
   set_link_up("vcan0", false);
-  source->poll(now_ns(), frame);
+  source->poll(monotonic_ns(), frame);
   EXPECT_EQ(source->health().state, DeviceState::kLost);
   EXPECT_EQ(frame.state[0], SignalState::kSourceError);
-  source->service(now_ns());  // still down: the reopen fails and waits
+  source->service(monotonic_ns());  // still down: the reopen fails and waits
   EXPECT_NE(source->health().state, DeviceState::kOpen);
   set_link_up("vcan0", true);
-  source->service(now_ns() + DeviceLink::kMaxRetryNs);
+  source->service(monotonic_ns() + DeviceLink::kMaxRetryNs);
   ASSERT_EQ(source->health().state, DeviceState::kOpen);
   Sender tx("vcan0");
   ASSERT_TRUE(tx.opened) << tx.problem;
   ASSERT_EQ(tx.port.write(test::frame_with(test::distance_u16(0), 44.0)), 0);
-  source->poll(now_ns(), frame);
+  source->poll(monotonic_ns(), frame);
   EXPECT_EQ(frame.state[0], SignalState::kValid);
   EXPECT_NEAR(frame.values[0], 44.0, 1e-9);
 }
@@ -219,12 +215,12 @@ TEST(SocketCanDevice, EveryFrameSentIsEitherReceivedOrCountedLost) {
   }
   SignalFrame frame = empty_frame(3);
   for (int i = 0; i < 20; ++i) {
-    source->poll(now_ns(), frame);
+    source->poll(monotonic_ns(), frame);
   }
   ASSERT_EQ(tx.port.write(test::frame_with(d1, 21.0)), 0);  // carries the drop count
   ++sent;
   usleep(2000);
-  source->poll(now_ns(), frame);
+  source->poll(monotonic_ns(), frame);
   const SourceCounters k = source->source_counters();
   EXPECT_GT(k.lost, 0U) << "2000 frames unread should overflow the socket's queue";
   EXPECT_EQ(k.received + k.lost, sent) << "received " << k.received << " lost " << k.lost;
