@@ -5,6 +5,7 @@ Only the standard library: the tools talk through their command lines and contro
 """
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -15,6 +16,14 @@ from test_lease import lease_domain, lease_ports  # noqa: E402
 
 class CellError(RuntimeError):
     pass
+
+
+def _die_with_parent():
+    """In the child before exec: SIGTERM when the harness dies (a test killed by `timeout`, say),
+    so no mposd or mpos-cellsim is left running its SCHED_FIFO threads behind it (seen: such
+    leftovers made later runs on the machine miss answers)."""
+    import ctypes
+    ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
 
 
 class Cell:
@@ -101,7 +110,7 @@ control: {{socket: {self.mposd_sock}}}
         mposd_log = open(os.path.join(self.tmp, "mposd.log"), "w")
         self.procs.append(subprocess.Popen(
             [f"{self.bin}/mposd", "--config", os.path.join(self.tmp, "mposd.yaml")],
-            stdout=mposd_log, stderr=subprocess.STDOUT))
+            stdout=mposd_log, stderr=subprocess.STDOUT, preexec_fn=_die_with_parent))
         self._wait_for(self.mposd_sock)
         cell_log = open(os.path.join(self.tmp, "cellsim.log"), "w")
         self.procs.append(subprocess.Popen(
@@ -112,7 +121,8 @@ control: {{socket: {self.mposd_sock}}}
              # A controller keeps its cycle; where SCHED_FIFO is not allowed it says so and
              # runs normally. Below mposd's RT threads (90, 85, 80).
              "--rt-priority", "70"]
-            + self.cellsim_args, stdout=cell_log, stderr=subprocess.STDOUT))
+            + self.cellsim_args, stdout=cell_log, stderr=subprocess.STDOUT,
+            preexec_fn=_die_with_parent))
         self._wait_for(self.cell_sock)
         # mposd must see the robot before a training can start.
         deadline = time.time() + 10
