@@ -220,13 +220,16 @@ TEST_F(PipelineTest, AHandshakeOnItsOwnLinesStartsAndStopsTheLoopAndShowsItsStat
   }
   EXPECT_FALSE(io.fault.load());
   io.request.store(true);  // positioning asked for, with no model: a fault the line shows
-  for (int i = 0; i < 200 && !io.fault.load(); ++i) {
+  // The line is written right after the step; the command view the test reads a moment later.
+  for (int i = 0;
+       i < 200 && !(io.fault.load() && pipeline.last_command().fault == FaultCode::kNoModel); ++i) {
     packet();
   }
   EXPECT_TRUE(io.fault.load());
   EXPECT_EQ(pipeline.last_command().fault, FaultCode::kNoModel);
   io.request.store(false);  // handed back: idle, the fault line drops
-  for (int i = 0; i < 200 && io.fault.load(); ++i) {
+  for (int i = 0; i < 200 && (io.fault.load() || pipeline.last_command().state != LoopState::kIdle);
+       ++i) {
     packet();
   }
   EXPECT_FALSE(io.fault.load());
