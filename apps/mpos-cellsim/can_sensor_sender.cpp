@@ -4,7 +4,8 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <system_error>
+
+#include "mpos/hal/device_link.hpp"
 
 namespace mpos::cellsim {
 
@@ -29,11 +30,8 @@ CanSensorSender::CanSensorSender(std::unique_ptr<socketcan::CanPort> port, std::
   const char* what = "";
   int error = 0;
   if (!port_->try_open(what, error)) {
-    std::string text = "--can-interface " + port_->interface() + ": " + what;
-    if (error != 0) {
-      text += " (" + std::system_category().message(error) + ")";
-    }
-    throw std::runtime_error(text);
+    throw std::runtime_error("--can-interface " + port_->interface() + ": " +
+                             describe({what, error}));
   }
 }
 

@@ -2,7 +2,6 @@
 
 #include <iostream>
 #include <map>
-#include <system_error>
 
 #include "mpos/replay/trace_replay_source.hpp"
 #include "mpos/socketcan/raw_can_port.hpp"
@@ -12,14 +11,6 @@
 namespace mpos::daemon {
 
 namespace {
-
-std::string problem_text(const DeviceProblem& p) {
-  std::string text = p.what;
-  if (p.error != 0) {
-    text += " (" + std::system_category().message(p.error) + ")";
-  }
-  return text;
-}
 
 std::string label(const SignalSource& s) {
   std::string text(s.kind());
@@ -140,7 +131,7 @@ void SignalSources::service(std::int64_t now_ns) {
     if (h.state == DeviceState::kOpen) {
       std::cerr << "mposd: signal source " << label(s) << " is back (reopen " << h.reopens << ")\n";
     } else if (last_state_[i] == DeviceState::kOpen) {
-      std::cerr << "mposd: signal source " << label(s) << " lost: " << problem_text(h.last_problem)
+      std::cerr << "mposd: signal source " << label(s) << " lost: " << describe(h.last_problem)
                 << "; its signals are invalid, reopening with back-off\n";
     }
     last_state_[i] = h.state;
@@ -166,7 +157,7 @@ telemetry::SourceStatus device_status(const DeviceLifecycle& device, const Sourc
   s.state = to_string(h.state);
   s.errors = h.errors;
   s.reopens = h.reopens;
-  s.last_error = h.errors > 0 || h.state != DeviceState::kOpen ? problem_text(h.last_problem) : "";
+  s.last_error = h.errors > 0 || h.state != DeviceState::kOpen ? describe(h.last_problem) : "";
   return s;
 }
 

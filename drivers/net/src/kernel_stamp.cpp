@@ -5,11 +5,15 @@
 
 namespace mpos::net {
 
+namespace {
+
 std::int64_t clock_ns(clockid_t clock) noexcept {
   timespec ts{};
   clock_gettime(clock, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
+
+}  // namespace
 
 std::int64_t kernel_stamp_monotonic_ns(msghdr& msg) noexcept {
   const std::int64_t now = clock_ns(CLOCK_MONOTONIC);

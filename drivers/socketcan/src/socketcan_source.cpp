@@ -3,7 +3,6 @@
 #include <linux/can/error.h>
 
 #include <stdexcept>
-#include <system_error>
 
 namespace mpos::socketcan {
 
@@ -74,12 +73,9 @@ void SocketCanSource::start() {
   const char* what = "";
   int error = 0;
   if (!port_->try_open(what, error)) {
-    std::string text = config_.where + ": CAN interface " + port_->interface() + ": " + what;
-    if (error != 0) {
-      text += " (" + std::system_category().message(error) + ")";
-    }
     link_.retry_failed(what, error, 0);
-    throw DeviceError(text);
+    throw DeviceError(config_.where + ": CAN interface " + port_->interface() + ": " +
+                      describe({what, error}));
   }
   link_.opened();
 }

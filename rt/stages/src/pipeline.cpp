@@ -24,6 +24,18 @@ bool drain_to_latest(SpscRing<T>& ring, T& latest) noexcept {
   return any;
 }
 
+// Copies the signals of `mask` (bit i: slot i) from `from` into `into`: the RSI-tag signals
+// judged in compute over the acquisition stage's frame.
+void overlay(SignalFrame& into, const SignalFrame& from, std::uint64_t mask) noexcept {
+  for (std::size_t i = 0; i < into.count; ++i) {
+    if (((mask >> i) & 1U) != 0) {
+      into.values[static_cast<Eigen::Index>(i)] = from.values[static_cast<Eigen::Index>(i)];
+      into.state[i] = from.state[i];
+      into.sample_ns[i] = from.sample_ns[i];
+    }
+  }
+}
+
 }  // namespace
 
 void RsiTagSource::add_channel(Channel c) {
@@ -173,15 +185,7 @@ CorrectionCommand Pipeline::last_command() noexcept { return command_view_.lates
 SignalFrame Pipeline::last_frame() noexcept {
   SignalFrame frame = frame_view_.latest();
   if (rsi_tags_ != nullptr) {
-    const SignalFrame& tags = tag_frame_view_.latest();
-    const std::uint64_t mask = rsi_tags_->frame_mask();
-    for (std::size_t i = 0; i < frame.count; ++i) {
-      if (((mask >> i) & 1U) != 0) {
-        frame.values[static_cast<Eigen::Index>(i)] = tags.values[static_cast<Eigen::Index>(i)];
-        frame.state[i] = tags.state[i];
-        frame.sample_ns[i] = tags.sample_ns[i];
-      }
-    }
+    overlay(frame, tag_frame_view_.latest(), rsi_tags_->frame_mask());
   }
   return frame;
 }
@@ -430,14 +434,7 @@ const SignalFrame& Pipeline::current_frame(std::int64_t now_ns) noexcept {
   const SignalFrame& tags = tag_stage_.step(now_ns);
   tag_frame_view_.publish(tags);
   merged_ = acquired;
-  const std::uint64_t mask = rsi_tags_->frame_mask();
-  for (std::size_t i = 0; i < merged_.count; ++i) {
-    if (((mask >> i) & 1U) != 0) {
-      merged_.values[static_cast<Eigen::Index>(i)] = tags.values[static_cast<Eigen::Index>(i)];
-      merged_.state[i] = tags.state[i];
-      merged_.sample_ns[i] = tags.sample_ns[i];
-    }
-  }
+  overlay(merged_, tags, rsi_tags_->frame_mask());
   return merged_;
 }
 

@@ -13,6 +13,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <string>
+#include <system_error>
 
 namespace mpos {
 
@@ -36,6 +38,15 @@ struct DeviceProblem {
   const char* what = "";
   int error = 0;
 };
+
+// "what (errno text)", for messages and status (non-RT: it allocates).
+inline std::string describe(const DeviceProblem& p) {
+  std::string text = p.what;
+  if (p.error != 0) {
+    text += " (" + std::system_category().message(p.error) + ")";
+  }
+  return text;
+}
 
 class DeviceLink {
  public:

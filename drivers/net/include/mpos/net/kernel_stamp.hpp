@@ -13,7 +13,4 @@ namespace mpos::net {
 // the wall clock stepped back past it). Never allocates.
 std::int64_t kernel_stamp_monotonic_ns(msghdr& msg) noexcept;
 
-// Both clocks now; `realtime_ns − monotonic_ns` maps one onto the other.
-std::int64_t clock_ns(clockid_t clock) noexcept;
-
 }  // namespace mpos::net
