@@ -30,7 +30,7 @@ class Cell:
     def __init__(self, bin_dir, tmp, cycle_ms=12, mode="relative", seed=1,
                  training_dofs=("X", "Y", "Z", "A"), controller="predictive", extra_yaml="",
                  cellsim_args=(), telemetry=None, sensors="rsi", training_range_mm=5,
-                 robot_cycle_ms=None):
+                 robot_cycle_ms=None, signal_count=4):
         self.bin = bin_dir
         self.tmp = tmp
         self.cycle_ms = cycle_ms
@@ -45,6 +45,8 @@ class Cell:
         self.port = self._ports.value
         self.seed = seed
         self.training_dofs = list(training_dofs)
+        # Signals s1..sN on AK.A1..AK.AN (a fifth needs mpos-cellsim --added-sensor).
+        self.signal_count = signal_count
         self.controller = controller
         self.extra_yaml = extra_yaml
         self.cellsim_args = list(cellsim_args)
@@ -73,7 +75,7 @@ robot:
   correction_mode: {self.mode}
   holdon: {"true" if self.mode == "absolute" else "false"}
   dofs: [{dofs}]
-  input_tags: [AK.A1, AK.A2, AK.A3, AK.A4, In.i1]
+  input_tags: [{", ".join(f"AK.A{i + 1}" for i in range(self.signal_count))}, In.i1]
   status_tag: DiO
   done_tag: Out.o1
   fault_tag: Out.o2
@@ -94,7 +96,7 @@ control: {{socket: {self.mposd_sock}}}
 
     def signals_yaml(self):
         lines = []
-        for i in range(4):
+        for i in range(self.signal_count):
             where = (f"source: rsi, tag: AK.A{i + 1}" if self.sensors == "rsi"
                      else f"source: udp, channel: {i}")
             lines.append(f"  - {{name: s{i + 1}, {where}, min: 20, max: 150, timeout_ms: 50, "
@@ -107,11 +109,7 @@ control: {{socket: {self.mposd_sock}}}
         with open(os.path.join(self.tmp, "mposd.yaml"), "w") as f:
             f.write(self.config())
         # mposd first: a controller starts RSI against a sensor that is up.
-        mposd_log = open(os.path.join(self.tmp, "mposd.log"), "w")
-        self.procs.append(subprocess.Popen(
-            [f"{self.bin}/mposd", "--config", os.path.join(self.tmp, "mposd.yaml")],
-            stdout=mposd_log, stderr=subprocess.STDOUT, preexec_fn=_die_with_parent))
-        self._wait_for(self.mposd_sock)
+        self._start_mposd("w")
         cell_log = open(os.path.join(self.tmp, "cellsim.log"), "w")
         self.procs.append(subprocess.Popen(
             [f"{self.bin}/mpos-cellsim", "--address", "127.0.0.1", "--port", str(self.port),
@@ -129,6 +127,34 @@ control: {{socket: {self.mposd_sock}}}
         while not self.status()["robot_connected"]:
             if time.time() > deadline:
                 raise CellError("mposd never saw the simulated robot: see " + self.tmp)
+            time.sleep(0.05)
+
+    def _start_mposd(self, log_mode):
+        mposd_log = open(os.path.join(self.tmp, "mposd.log"), log_mode)
+        self.procs.insert(0, subprocess.Popen(
+            [f"{self.bin}/mposd", "--config", os.path.join(self.tmp, "mposd.yaml")],
+            stdout=mposd_log, stderr=subprocess.STDOUT, preexec_fn=_die_with_parent))
+        self._wait_for(self.mposd_sock)
+
+    def restart_mposd(self, signal_count=None, model=None):
+        """As an integrator changes the configuration: mposd stops, its config gets the new
+        signal count and the model to load at start, and it starts again (the cell runs on)."""
+        mposd = self.procs.pop(0)
+        mposd.terminate()
+        mposd.wait(timeout=10)
+        if os.path.exists(self.mposd_sock):
+            os.unlink(self.mposd_sock)
+        if signal_count is not None:
+            self.signal_count = signal_count
+        if model is not None:
+            self.extra_yaml += f"model: {model}\n"
+        with open(os.path.join(self.tmp, "mposd.yaml"), "w") as f:
+            f.write(self.config())
+        self._start_mposd("a")
+        deadline = time.time() + 10
+        while not self.status()["robot_connected"]:
+            if time.time() > deadline:
+                raise CellError("mposd never saw the simulated robot again: see " + self.tmp)
             time.sleep(0.05)
 
     def _wait_for(self, path):
@@ -171,6 +197,15 @@ control: {{socket: {self.mposd_sock}}}
             raise CellError(f"mpos {' '.join(map(str, args))} exited {out.returncode}: "
                             f"{out.stdout}{out.stderr}")
         return out
+
+    def run_mpos(self, *args):
+        """An mpos command that does not talk to mposd (solve, say); returns its stdout."""
+        out = subprocess.run([f"{self.bin}/mpos"] + [str(a) for a in args],
+                             capture_output=True, text=True)
+        if out.returncode not in (0, 3):  # 3: solved, a DOF poorly observable
+            raise CellError(f"mpos {' '.join(map(str, args))} exited {out.returncode}: "
+                            f"{out.stdout}{out.stderr}")
+        return out.stdout
 
     def status(self):
         return json.loads(self.mpos("status").stdout)

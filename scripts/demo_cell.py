@@ -14,6 +14,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(__file__))
 from cell_harness import Cell  # noqa: E402
+import added_sensor  # noqa: E402
 
 rows = []
 
@@ -106,6 +107,21 @@ def main():
                      s["program"]["seconds"], float("nan")))
     finally:
         cell.stop()
+
+    line("A sensor added without a training, and a replaced one re-taught (paper 5.2)")
+    print("12 ms: trained with s1..s4; s5 added to the configuration; mposd learns it from ten\n"
+          "ordinary positionings (the control trace), `mpos model accept s5`; then s3 killed;\n"
+          "then s3 replaced by one whose zero is 1 mm off, with and without `mpos model reteach`.")
+    added_dir = os.path.join(out, "added_sensor")
+    os.makedirs(added_dir, exist_ok=True)
+    r = added_sensor.run(bin_dir, added_dir, runs=10, log=print)
+    for label, key in (("s3 dead, 4-signal model", "s3_dead_without"),
+                       ("s3 dead, s5 accepted", "s3_dead_with_s5"),
+                       ("s3 replaced +1 mm, no re-teach", "replaced_without_reteach"),
+                       ("s3 replaced +1 mm, re-taught", "replaced_with_reteach")):
+        o = r[key]
+        worst = o["true_error_mm"] if o["state"] == "done" else float("nan")
+        rows.append((label, o["state"], o["cycles"], o["seconds"], worst))
 
     line("Summary")
     print(f"{'run':34} {'result':8} {'cycles':>7} {'seconds':>8} {'true error (mm)':>16}")

@@ -63,6 +63,11 @@ foreach(case failure observability telemetry udp)
     COMMAND python3 ${e2e}/test_cell.py ${bin} ${case})
 endforeach()
 
+# Paper 5.2: a sensor added without a training (learnt from ten positionings, accepted), then
+# standing in for a killed one; a replaced sensor re-taught. About 60 s.
+mpos_add_process_test(NAME e2e_cell_added_sensor SERIAL TIMEOUT 300
+  COMMAND python3 ${e2e}/test_cell.py ${bin} added)
+
 # Issue 9's hostile network: mposd against mpos-cellsim with lost, late, duplicated and
 # reordered packets, strays and floods, the robot holding mposd's limits as its own and counting
 # every violation, the books compared with the robot's sum. One seed per cycle and mode here

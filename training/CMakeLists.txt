@@ -2,6 +2,7 @@
 # the file pieces every non-RT writer shares: the atomic file write (atomic_file.hpp), the CSV
 # reader and writer (csv.hpp), numbers as std::string (number_text.hpp, over mpos_text).
 add_library(mpos_training
+  src/added_signal.cpp
   src/atomic_file.cpp
   src/csv.cpp
   src/file_error.cpp
@@ -24,6 +25,7 @@ target_link_libraries(mpos_training
 
 if(MPOS_BUILD_TESTS)
   mpos_add_gtest(training_tests
+    tests/test_added_signal.cpp
     tests/test_atomic_file.cpp
     tests/test_csv.cpp
     tests/test_trace_file.cpp

@@ -218,6 +218,11 @@ void CellLoop::apply(const Command& c) {
       event("part: offset " + pose_text(c.part) + ", tool target " +
             pose_text(cell_.target_pose()) + " at IPOC " + std::to_string(ipoc_));
       break;
+    case CommandKind::kZero:
+      cell_.set_sensor_zero(c.sensor, c.value);
+      event("zero: " + sensor_names_[c.sensor] + " reads " + std::to_string(c.value) +
+            " mm more (a replaced sensor)");
+      break;
     case CommandKind::kFault:
       cell_.set_sensor_fault(c.sensor, c.fault);
       fault_since_[c.sensor] = ipoc_;

@@ -96,9 +96,9 @@ Command parse_command(std::string_view line, std::span<const std::string> sensor
       }
       c.part[static_cast<Eigen::Index>(d)] = v;
     }
-  } else if (verb == "fault") {
-    expect_words(w, 3, "fault SENSOR dead|freeze|nan|ok");
-    c.kind = CommandKind::kFault;
+  } else if (verb == "fault" || verb == "zero") {
+    expect_words(w, 3, verb == "fault" ? "fault SENSOR dead|freeze|nan|ok" : "zero SENSOR MM");
+    c.kind = verb == "fault" ? CommandKind::kFault : CommandKind::kZero;
     bool found = false;
     std::string have;
     for (std::size_t i = 0; i < sensor_names.size(); ++i) {
@@ -109,9 +109,14 @@ Command parse_command(std::string_view line, std::span<const std::string> sensor
       }
     }
     if (!found) {
-      fail("fault: unknown sensor '" + w[1] + "' (have " + have + ")");
+      fail(verb + ": unknown sensor '" + w[1] + "' (have " + have + ")");
     }
-    if (w[2] == "dead") {
+    if (verb == "zero") {
+      c.value = number(w[2], "zero");
+      if (std::abs(c.value) > 100.0) {
+        fail("zero: an offset beyond ±100 mm ('" + w[2] + "')");
+      }
+    } else if (w[2] == "dead") {
       c.fault = sim::SensorFault::kDead;
     } else if (w[2] == "freeze") {
       c.fault = sim::SensorFault::kFrozen;
@@ -205,7 +210,8 @@ Command parse_command(std::string_view line, std::span<const std::string> sensor
     c.kind = CommandKind::kQuit;
   } else {
     fail("unknown request '" + verb +
-         "' (status, part, fault, net lose, net delay, net dup, net reorder, net stray, net flood, "
+         "' (status, part, fault, zero, net lose, net delay, net dup, net reorder, net stray, net "
+         "flood, "
          "can error, can busoff, home, teach, program position, wait, quit)");
   }
   return c;

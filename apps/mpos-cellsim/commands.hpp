@@ -1,6 +1,7 @@
 #pragma once
 // The cell simulator's control requests, one text line each (see main.cpp's help):
-//   status | part DX DY DZ DA DB DC | fault SENSOR dead|freeze|nan|ok | net lose N |
+//   status | part DX DY DZ DA DB DC | fault SENSOR dead|freeze|nan|ok | zero SENSOR MM |
+//   net lose N |
 //   net delay MS N | net dup N | net reorder N DEPTH | net stray IPOC_OFFSET [same|other] |
 //   net flood garbage|rob|foreign EVERY_MS N | can error N | can busoff MS | home | teach |
 //   program position [TIMEOUT_S] | wait [TIMEOUT_S] | quit
@@ -21,6 +22,7 @@ enum class CommandKind {
   kStatus,
   kPart,
   kFault,
+  kZero,  // a sensor replaced by one whose zero differs by `value` mm
   kNetLose,
   kNetDelay,
   kNetDuplicate,  // the next `count` packets go out twice
@@ -57,6 +59,7 @@ struct Command {
   bool same_port = false;        // kNetStray: from the controller's own port
   FloodKind flood = FloodKind::kGarbage;
   double timeout_s = 0;   // kProgramPosition, kWait
+  double value = 0.0;     // kZero: mm
   std::uint64_t seq = 0;  // set when queued for the cycle thread
 };
 

@@ -43,6 +43,7 @@ constexpr const char* kRequests = R"(Control requests (mpos-cellsim ctl --contro
   fault SENSOR dead|freeze|nan|ok
                                dead reads 0, freeze repeats the last value, nan has no value
                                (its RSI tag is left out of <Rob>); from the next cycle
+  zero SENSOR MM               the sensor is replaced by one that reads MM more (its zero)
   net lose N                   the next N <Rob> packets are not sent (IPOC still advances)
   net delay MS N               the next N <Rob> packets go out MS ms late
   net dup N                    the next N <Rob> packets arrive twice
@@ -359,6 +360,10 @@ int run(int argc, char** argv) {
                  "How the sensor values reach mposd: rsi tags, udp datagrams or can frames")
       ->capture_default_str()
       ->check(CLI::IsMember({"rsi", "udp", "can"}));
+  bool added_sensor = false;
+  app.add_flag("--added-sensor", added_sensor,
+               "A fifth sensor s5 on the box's +X face (one an integrator adds after the "
+               "training; it can stand in for s3); its default tag is AK.A5");
   app.add_option("--sensor-tags", sensor_tags, "RSI input tags, one per sensor in order")
       ->capture_default_str()
       ->delimiter(',');
@@ -465,6 +470,12 @@ int run(int argc, char** argv) {
                 : sensors == "udp" ? mpos::cellsim::SensorTransport::kUdp
                                    : mpos::cellsim::SensorTransport::kCan;
   cfg.can_base_id = parse_can_id(can_base_id, "--can-base-id");
+  if (added_sensor) {
+    cfg.cell.geometry.sensors.push_back(mpos::sim::CellGeometry::added_x_sensor());
+    if (app.count("--sensor-tags") == 0) {
+      sensor_tags.emplace_back("AK.A5");
+    }
+  }
   cfg.sensor_tags = sensor_tags;
   if (cfg.sensors == mpos::cellsim::SensorTransport::kUdp) {
     cfg.udp_target = parse_host_port(udp_target, "--udp-target");

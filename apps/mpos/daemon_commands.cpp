@@ -66,6 +66,30 @@ int train(const DaemonArgs& args) {
   return kExitOk;
 }
 
+// `mpos model reteach SIGNAL`: starts it, then waits for its record in `model`.
+int reteach_and_wait(const DaemonArgs& args, const std::string& request) {
+  const std::string reply = daemon::control_request(args.socket, request);
+  std::cerr << reply << "\n";
+  if (reply.rfind("error", 0) == 0) {
+    return kExitFailure;
+  }
+  const nlohmann::json m = poll(args, "model", [](const nlohmann::json& j) {
+    return j.contains("reteach") && j["reteach"].value("state", "") != "running";
+  });
+  if (!m.contains("reteach") || m["reteach"].value("state", "") != "done") {
+    std::cerr << "mpos model reteach: "
+              << (m.contains("reteach") ? m["reteach"].value("error", "still running")
+                                        : std::string("no re-teach record"))
+              << "\n";
+    return kExitFailure;
+  }
+  const nlohmann::json& r = m["reteach"];
+  std::cout << r.value("signal", "") << ": nominal " << r.value("old_nominal", 0.0) << " -> "
+            << r.value("new_nominal", 0.0) << " (zero shift " << r.value("shift", 0.0) << ", "
+            << r.value("rows", 0) << " cycles)\nmodel: " << m.value("model", "") << "\n";
+  return kExitOk;
+}
+
 int position_and_wait(const DaemonArgs& args) {
   const std::string reply = daemon::control_request(args.socket, "position");
   if (reply.rfind("error", 0) == 0) {
@@ -100,7 +124,10 @@ std::vector<CLI::App*> add_daemon_commands(CLI::App& app, DaemonArgs& args) {
       {"track", "Follow the part without end (a moving conveyor)"},
       {"position", "Correct until every DOF is within tolerance for the hold time"},
       {"train", "Train: move the robot along each DOF, record the trace, solve and activate"},
-      {"model", "Show the active model, its drop models and their J (JSON)"},
+      {"model",
+       "Show the active model, its drop models, the signals added since its training (JSON); "
+       "'model accept SIGNAL' activates a model with an added signal, 'model reteach SIGNAL' "
+       "re-teaches a replaced sensor's zero"},
       {"shutdown", "Ask mposd to exit cleanly"},
   };
   std::vector<CLI::App*> out;
@@ -113,6 +140,7 @@ std::vector<CLI::App*> add_daemon_commands(CLI::App& app, DaemonArgs& args) {
   out[3]->add_option("--timeout", args.timeout_s, "Seconds to wait")->capture_default_str();
   out[4]->add_flag("--force", args.force, "Activate the model even if its R² is too low");
   out[4]->add_option("--timeout", args.timeout_s, "Seconds to wait")->capture_default_str();
+  out[5]->add_option("action", args.model_words, "accept SIGNAL | reteach SIGNAL")->expected(0, 2);
   return out;
 }
 
@@ -124,7 +152,16 @@ int run_daemon_command(const std::string& name, const DaemonArgs& args) {
     if (name == "position" && args.wait) {
       return position_and_wait(args);
     }
-    const std::string reply = daemon::control_request(args.socket, name);
+    std::string request = name;
+    if (name == "model") {
+      for (const std::string& w : args.model_words) {
+        request += " " + w;
+      }
+      if (!args.model_words.empty() && args.model_words.front() == "reteach") {
+        return reteach_and_wait(args, request);
+      }
+    }
+    const std::string reply = daemon::control_request(args.socket, request);
     std::cout << reply;
     if (reply.empty() || reply.back() != '\n') {
       std::cout << "\n";

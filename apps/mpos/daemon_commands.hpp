@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 namespace mpos::cli {
 
@@ -12,6 +13,8 @@ struct DaemonArgs {
   bool force = false;        // train: activate even a model below the minimum R²
   bool wait = false;         // position: wait for done or fault
   double timeout_s = 120.0;  // train / position --wait: give up after this long
+  // model: nothing (show it), or "accept SIGNAL" / "reteach SIGNAL".
+  std::vector<std::string> model_words;
 };
 
 // Registers the subcommands; returns them so main can tell which was parsed.
@@ -19,7 +22,7 @@ std::vector<CLI::App*> add_daemon_commands(CLI::App& app, DaemonArgs& args);
 
 // Sends the subcommand's request; prints the reply. 0 when mposd said ok, 1 when it said error
 // or could not be reached; train: 3 when the model was not good enough to activate; position
-// --wait: 1 on a fault or timeout.
+// --wait: 1 on a fault or timeout; model reteach: waits for the re-teach, 1 when it failed.
 int run_daemon_command(const std::string& name, const DaemonArgs& args);
 
 }  // namespace mpos::cli

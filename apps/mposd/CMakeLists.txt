@@ -9,6 +9,8 @@ target_link_libraries(mpos_control INTERFACE mpos_net)
 add_library(mposd_core STATIC
   active_model_builder.cpp
   daemon.cpp
+  control_trace.cpp
+  daemon_model_changes.cpp
   daemon_models.cpp
   daemon_telemetry.cpp
   status_json.cpp

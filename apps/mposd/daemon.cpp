@@ -225,8 +225,8 @@ std::string Daemon::handle(const std::string& request) {
   if (request == "training") {
     return training_status_.dump(2);
   }
-  if (request == "model") {
-    return model_json().dump(2);
+  if (request == "model" || request.rfind("model ", 0) == 0) {
+    return model_request(request);
   }
   if (request == "shutdown") {
     shutdown_requested_ = true;
@@ -234,7 +234,7 @@ std::string Daemon::handle(const std::string& request) {
   }
   return "error: unknown request '" + request +
          "' (ping, status, stop, track, position, train, train force, training, "
-         "model, shutdown)";
+         "model, model accept SIGNAL, model reteach SIGNAL, shutdown)";
 }
 
 std::string Daemon::variant_name(std::uint32_t variant) const {
@@ -382,6 +382,7 @@ int Daemon::run(const std::atomic<bool>& stop) {
     // serve() never blocks on a client (each has a deadline), so this work stays on time.
     control_->serve(10, [this](const std::string& r) { return handle(r); });
     log_events();
+    drain_trace_rows();
     poll_training();
     poll_signal_mask();
     sources_->service(monotonic_ns());

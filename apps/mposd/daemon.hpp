@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control_socket.hpp"
+#include "control_trace.hpp"
 #include "daemon_config.hpp"
 #include "fault_text.hpp"
 #include "log_throttle.hpp"
@@ -41,7 +42,8 @@ class Daemon {
   int run(const std::atomic<bool>& stop);
 
   // A control request ("status", "stop", "track", "position", "train", "train force",
-  // "training", "model", "shutdown", "ping") → reply.
+  // "training", "model", "model accept SIGNAL", "model reteach SIGNAL", "shutdown", "ping")
+  // → reply.
   std::string handle(const std::string& request);
 
   std::string status_json();
@@ -57,6 +59,18 @@ class Daemon {
   std::string start_training(bool force);
   void poll_training();
   void finish_training();
+  // Hands the RT side's trace rows on: a training's to the session, the others to the control
+  // trace (daemon_model_changes.cpp).
+  void drain_trace_rows();
+  // "model", "model accept SIGNAL", "model reteach SIGNAL".
+  std::string model_request(const std::string& request);
+  std::string accept_added_signal(const std::string& signal);
+  // The added signal's row of the J a model with it would have now (null until every DOF moved).
+  nlohmann::json offered_weights(const std::string& signal) const;
+  std::string start_reteach(const std::string& signal);
+  void finish_reteach();
+  // Activates a model made without a training, if its solve is acceptable (else throws).
+  void adopt_model_change(TrainingOutcome& out, const std::string& what);
   // Two or more signals invalid at once: solve J without them from the trace and swap it in.
   void poll_signal_mask();
   nlohmann::json model_json() const;
@@ -85,8 +99,12 @@ class Daemon {
   std::vector<ModelVariantSolution> without_;  // single-signal drops
   std::optional<ModelVariantSolution> mask_solution_;
   std::unique_ptr<TrainingSession> training_;
+  ControlTrace control_trace_;
+  AddedSignalCriteria added_criteria_;
   std::uint64_t trainings_done_ = 0;
-  std::uint64_t training_requested_at_ = 0;  // the newest command's sequence when it was asked
+  std::uint64_t training_requested_at_ = 0;
+  std::uint64_t training_drops_at_start_ = 0;  // the trace ring's drops before this training  //
+                                               // the newest command's sequence when it was asked
   nlohmann::json training_status_ = {{"state", "none"}};
   std::unique_ptr<TelemetryBridge> telemetry_;
   std::array<rt::LatencySnapshot, rt::Pipeline::kLatencySeries>

@@ -61,6 +61,7 @@ void Daemon::activate(const Model& model, const std::string& path, std::optional
   without_ = std::move(without);
   mask_solution_.reset();
   model_path_ = path;
+  control_trace_.reset(model, cfg_);
   std::size_t blind = 0;
   for (const ModelVariantSolution& v : without_) {
     blind += v.observable ? 0 : 1;
@@ -112,6 +113,7 @@ std::string Daemon::start_training(bool force) {
       static_cast<double>(r.plan.settle_cycles + r.plan.nominal_cycles + r.plan.tail_cycles) *
           cfg_.robot.cycle_ms / 1000.0;
   training_ = std::move(session);
+  training_drops_at_start_ = pipeline_->training_drops();
   training_status_ = {{"state", "running"}, {"expected_s", seconds}, {"force", force}};
   std::cerr << "mposd: training started (" << seconds << " s)\n";
   return "ok: training started, about " + std::to_string(std::lround(seconds)) + " s";
@@ -121,16 +123,10 @@ void Daemon::poll_training() {
   if (!training_) {
     return;
   }
-  rt::TrainingSample row;
-  while (pipeline_->pop_training_sample(row)) {
-    training_->add(row);
-  }
   const rt::CorrectionCommand cmd = pipeline_->last_command();
   training_status_["rows"] = training_->rows();
   if (cmd.trainings_done > trainings_done_) {
-    while (pipeline_->pop_training_sample(row)) {
-      training_->add(row);
-    }
+    drain_trace_rows();  // the training's last rows
     finish_training();
   } else if (cmd.state == rt::LoopState::kFault || cmd.state == rt::LoopState::kIdle) {
     // A command made before the request reached the compute thread says nothing about this
@@ -152,7 +148,7 @@ void Daemon::poll_training() {
 
 void Daemon::finish_training() {
   const std::unique_ptr<TrainingSession> session = std::move(training_);
-  if (pipeline_->training_drops() != 0) {
+  if (pipeline_->training_drops() != training_drops_at_start_) {
     training_status_ = {{"state", "failed"},
                         {"error", "trace rows were dropped on the way from the RT side"}};
     return;

@@ -128,6 +128,36 @@ Trace TrainingSession::build_trace(Eigen::MatrixXd& commanded) const {
   return trace;
 }
 
+void solve_and_write_model(TrainingOutcome& out, const SolveOptions& options, double min_r2) {
+  out.solution = solve(out.trace, options);
+  out.report = format_report(out.solution, out.trace_path);
+  out.without.clear();
+  for (const std::string& name : out.solution.signals) {
+    out.without.push_back(
+        solve_variant(out.trace, out.solution.signals, out.solution.dofs, {name}, options));
+  }
+  out.acceptable = out.solution.all_observable();
+  out.verdict.clear();
+  for (const DofFigures& f : out.solution.dof_figures) {
+    if (!(f.r2 >= min_r2)) {
+      out.acceptable = false;
+    }
+    if (f.poorly_observable || !(f.r2 >= min_r2)) {
+      out.verdict += std::string(out.verdict.empty() ? "" : "; ") + std::string(dof_name(f.dof)) +
+                     ": R² " + std::to_string(f.r2) + (f.reason.empty() ? "" : ", " + f.reason);
+    }
+  }
+  ModelProvenance provenance;
+  provenance.source_trace = out.trace_path;
+  provenance.trace_digest = file_digest(out.trace_path);
+  provenance.created = utc_timestamp();
+  provenance.options = options;
+  provenance.response = out.response;
+  write_model(out.model_path, out.solution, provenance);
+}
+
+std::string file_stamp(const std::string& utc) { return compact(utc); }
+
 TrainingOutcome TrainingSession::finish() const {
   TrainingOutcome out;
   Eigen::MatrixXd commanded;
@@ -141,36 +171,14 @@ TrainingOutcome TrainingSession::finish() const {
 
   SolveOptions options;
   options.min_r2 = cfg_.training.min_r2;
-  out.solution = solve(out.trace, options);
-  out.report = format_report(out.solution, out.trace_path);
-
-  // The robot's response: what the sensors saw (Jᵀ·Δs) against what was commanded.
+  // The robot's response: what the sensors saw (Jᵀ·Δs) against what was commanded, from a
+  // first solve (solve_and_write_model solves again: it is cheap, and the model is one code path).
   const Eigen::MatrixXd ds = out.trace.s.rowwise() - out.trace.nominal_s.transpose();
   if (ds.allFinite()) {
-    out.response =
-        fit_robot_response(commanded, ds * out.solution.jacobian, cfg_.robot.cycle_ms / 1000.0);
+    out.response = fit_robot_response(commanded, ds * solve(out.trace, options).jacobian,
+                                      cfg_.robot.cycle_ms / 1000.0);
   }
-  for (const std::string& name : out.solution.signals) {
-    out.without.push_back(
-        solve_variant(out.trace, out.solution.signals, out.solution.dofs, {name}, options));
-  }
-  out.acceptable = out.solution.all_observable();
-  for (const DofFigures& f : out.solution.dof_figures) {
-    if (!(f.r2 >= cfg_.training.min_r2)) {
-      out.acceptable = false;
-    }
-    if (f.poorly_observable || !(f.r2 >= cfg_.training.min_r2)) {
-      out.verdict += std::string(out.verdict.empty() ? "" : "; ") + std::string(dof_name(f.dof)) +
-                     ": R² " + std::to_string(f.r2) + (f.reason.empty() ? "" : ", " + f.reason);
-    }
-  }
-  ModelProvenance provenance;
-  provenance.source_trace = out.trace_path;
-  provenance.trace_digest = file_digest(out.trace_path);
-  provenance.created = utc_timestamp();
-  provenance.options = options;
-  provenance.response = out.response;
-  write_model(out.model_path, out.solution, provenance);
+  solve_and_write_model(out, options, cfg_.training.min_r2);
   return out;
 }
 

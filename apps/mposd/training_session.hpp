@@ -34,6 +34,15 @@ struct TrainingOutcome {
   std::string report;       // the paper-like table of J and R²
 };
 
+// Solves `out.trace` (already written to out.trace_path) as a training does: J, its report, the
+// single-signal drop models, whether it is acceptable (every DOF's R² ≥ min_r2 and observable)
+// and why not; then writes the model to out.model_path with out.response. Throws what the solve
+// and the writes throw.
+void solve_and_write_model(TrainingOutcome& out, const SolveOptions& options, double min_r2);
+
+// 2026-12-13T09:00:00Z → 20261213T090000Z, for file names.
+std::string file_stamp(const std::string& utc);
+
 class TrainingSession {
  public:
   TrainingSession(const config::DaemonConfig& cfg, bool force);

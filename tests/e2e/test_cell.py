@@ -25,6 +25,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"))
 from cell_harness import Cell  # noqa: E402
+import added_sensor  # noqa: E402
 
 MAX_STEP_MM = 0.5  # mposd's default limits.max_step_mm
 MAX_STEP_DEG = 0.05
@@ -283,11 +284,38 @@ def udp(bin_dir, tmp):
         cell.stop()
 
 
+def added(bin_dir, tmp):
+    """Paper 5.2 at 12 ms: s5 added after a four-signal training is learnt from ten ordinary
+    positionings and accepted; s3 then killed is replaced by it; a replaced s3 whose zero is
+    1 mm off is re-taught in one command. Each against the method without it, in this run."""
+    r = added_sensor.run(bin_dir, tmp, runs=10, log=print)
+    without = r["s3_dead_without"]
+    check(without["state"] == "fault",
+          f"s3 dead under the four-signal model: a fault (X unseen), not a result ({without})")
+    check(r["accept"].startswith("ok: s5 accepted"), f"s5 accepted: {r['accept']}")
+    last = r["runs"][-1]
+    check(last["state"] == "determined", f"s5 determined after 10 runs: {last['verdict']}")
+    check(last["sensitivity_vs_retraining"] <= 0.05,
+          f"learnt ds/dr of s5 within 5 % of a retraining's: "
+          f"{100 * last['sensitivity_vs_retraining']:.2f} %")
+    check(r.get("without_s3_vs_retraining", 1.0) <= 0.05,
+          f"s5's weight in the model without s3 within 5 % of a retraining's: "
+          f"{100 * r.get('without_s3_vs_retraining', 1.0):.2f} %")
+    with_s5 = r["s3_dead_with_s5"]
+    check(with_s5["state"] == "done" and with_s5["true_error_mm"] < 0.02,
+          f"s3 dead, s5 stands in: {with_s5}")
+    check(r["replaced_without_reteach"]["true_error_mm"] > 0.1,
+          f"a replaced s3 (+1 mm zero) misplaces the tool without a re-teach: "
+          f"{r['replaced_without_reteach']}")
+    check(r["replaced_with_reteach"]["true_error_mm"] < 0.02,
+          f"after `mpos model reteach s3`: {r['replaced_with_reteach']}")
+
+
 def main():
     bin_dir, case, args = sys.argv[1], sys.argv[2], sys.argv[3:]
     with tempfile.TemporaryDirectory() as tmp:
         try:
-            {"accuracy": accuracy, "failure": failure, "observability": observability,
+            {"accuracy": accuracy, "added": added, "failure": failure, "observability": observability,
              "telemetry": telemetry, "udp": udp}[case](
                 bin_dir, tmp, *args)
         except Exception as e:  # noqa: BLE001 - report and show the logs

@@ -115,6 +115,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   constexpr std::uint64_t kTrackingCycles = 2'000;
   constexpr std::uint64_t kMaxCycles = 200'000;
   std::uint64_t training_rows = 0;
+  std::uint64_t control_rows = 0;  // the control trace, recorded outside the training
   bool tracking = false;
   std::uint64_t tracking_from = kMaxCycles;
   rt::TrainingSample row;
@@ -161,7 +162,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
       tracking_from = ipoc;
     }
     while (pipeline.pop_training_sample(row)) {
-      ++training_rows;
+      ++(row.loop_state == rt::LoopState::kTraining ? training_rows : control_rows);
     }
     char tx[256];
     const int n = std::snprintf(
@@ -193,7 +194,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   }
   const rt::CorrectionCommand while_tracking = pipeline.last_command();
   while (pipeline.pop_training_sample(row)) {
-    ++training_rows;
+    ++(row.loop_state == rt::LoopState::kTraining ? training_rows : control_rows);
   }
   // A malformed packet goes through the same loop, and the robot going silent too.
   robot.send_to("<Rob><IPOC>", 11, mposd);
@@ -204,6 +205,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   EXPECT_EQ(test::heap_counting_threads(), 3);
   EXPECT_EQ(while_tracking.trainings_done, 1U);
   EXPECT_EQ(training_rows, 20U + 500U + 25U);  // nominal, 2 s moving at 4 ms, at rest
+  EXPECT_GE(control_rows, kTrackingCycles / 2);  // tracking records the control trace
   EXPECT_GE(answered, 10'000U);
   EXPECT_GE(pipeline.link_counters().answers.load(), 10'000U);
   EXPECT_EQ(pipeline.link_counters().malformed.load(), 1U);

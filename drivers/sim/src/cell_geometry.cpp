@@ -56,6 +56,22 @@ Eigen::VectorXd CellGeometry::ideal_readings(const PoseVector& tool_pose) const 
   return out;
 }
 
+namespace {
+
+DistanceSensor distance_sensor(const char* name, const Eigen::Vector3d& origin,
+                               const Eigen::Vector3d& dir, double sigma) {
+  DistanceSensor s;
+  s.name = name;
+  s.origin = origin;
+  s.direction = dir;
+  s.min_distance = 20.0;
+  s.max_distance = 150.0;
+  s.noise_sigma = sigma;
+  return s;
+}
+
+}  // namespace
+
 CellGeometry CellGeometry::paper_fig4() {
   CellGeometry cell;
   cell.nominal_tool_pose << 1000.0, 0.0, 800.0, 0.0, 0.0, 0.0;
@@ -63,25 +79,18 @@ CellGeometry CellGeometry::paper_fig4() {
   // which gives the cross-sensitivities of eq. 9.
   cell.box.pose << 1030.0, 30.0, 830.0, -5.8, 0.15, 0.75;
   cell.box.size = {300.0, 200.0, 160.0};
-  const auto sensor = [](const char* name, const Eigen::Vector3d& origin,
-                         const Eigen::Vector3d& dir, double sigma) {
-    DistanceSensor s;
-    s.name = name;
-    s.origin = origin;
-    s.direction = dir;
-    s.min_distance = 20.0;
-    s.max_distance = 150.0;
-    s.noise_sigma = sigma;
-    return s;
-  };
   // Signal 1 is the noisier of the two that see the +Y face, so the solve favours signal 4.
   cell.sensors = {
-      sensor("s1", {-20.0, 91.0, 0.0}, -Eigen::Vector3d::UnitY(), 0.012),
-      sensor("s2", {0.0, 0.0, 80.0}, -Eigen::Vector3d::UnitZ(), 0.006),
-      sensor("s3", {100.0, -20.0, -1.5}, -Eigen::Vector3d::UnitX(), 0.006),
-      sensor("s4", {-150.0, 120.0, -40.0}, -Eigen::Vector3d::UnitY(), 0.008),
+      distance_sensor("s1", {-20.0, 91.0, 0.0}, -Eigen::Vector3d::UnitY(), 0.012),
+      distance_sensor("s2", {0.0, 0.0, 80.0}, -Eigen::Vector3d::UnitZ(), 0.006),
+      distance_sensor("s3", {100.0, -20.0, -1.5}, -Eigen::Vector3d::UnitX(), 0.006),
+      distance_sensor("s4", {-150.0, 120.0, -40.0}, -Eigen::Vector3d::UnitY(), 0.008),
   };
   return cell;
+}
+
+DistanceSensor CellGeometry::added_x_sensor() {
+  return distance_sensor("s5", {100.0, -100.0, -60.0}, -Eigen::Vector3d::UnitX(), 0.006);
 }
 
 }  // namespace mpos::sim

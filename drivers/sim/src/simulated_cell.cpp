@@ -43,6 +43,7 @@ SimulatedCell::SimulatedCell(const SimulatedCellConfig& config)
       target_(pose_transform(config.geometry.nominal_tool_pose)),
       taught_(target_),
       faults_(config.geometry.sensors.size(), SensorFault::kNone),
+      zero_(config.geometry.sensors.size(), 0.0),
       last_(Eigen::VectorXd::Constant(static_cast<Eigen::Index>(config.geometry.sensors.size()),
                                       kNaN)),
       has_last_(config.geometry.sensors.size(), false) {}
@@ -83,7 +84,8 @@ Eigen::VectorXd SimulatedCell::sensor_readings() {
     const DistanceSensor& sensor = geometry_.sensors[i];
     // Noise is drawn for every sensor every time, so a fault does not shift the others' noise.
     const double noise = sensor_noise_.normal(sensor.noise_sigma);
-    const double healthy = std::isfinite(out[k]) ? rounded(out[k] + noise, sensor.decimals) : kNaN;
+    const double healthy =
+        std::isfinite(out[k]) ? rounded(out[k] + zero_[i] + noise, sensor.decimals) : kNaN;
     switch (faults_[i]) {
       case SensorFault::kNone:
         out[k] = healthy;
@@ -113,6 +115,13 @@ void SimulatedCell::set_sensor_fault(std::size_t sensor, SensorFault fault) {
     throw std::out_of_range("simulated cell: no sensor " + std::to_string(sensor));
   }
   faults_[sensor] = fault;
+}
+
+void SimulatedCell::set_sensor_zero(std::size_t sensor, double zero_mm) {
+  if (sensor >= zero_.size()) {
+    throw std::out_of_range("simulated cell: no sensor " + std::to_string(sensor));
+  }
+  zero_[sensor] = zero_mm;
 }
 
 PoseVector SimulatedCell::true_error() const {

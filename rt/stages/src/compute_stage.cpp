@@ -238,15 +238,7 @@ void ComputeStage::training_step(const ActiveModel& model, const SignalFrame& fr
     return;
   }
   if (cycle >= recorded_from) {
-    sample_.ipoc = cmd_.ipoc;
-    sample_.t_ns = now_ns;
-    sample_.nominal = cycle < motion_from;
-    sample_.pose = robot_pose_;
-    sample_.commanded = cmd_.offset - training_base_;
-    sample_.count = frame.count;
-    sample_.values = frame.values;
-    sample_.state = frame.state;
-    sample_ready_ = true;
+    record_row(frame, now_ns, cycle < motion_from, cmd_.offset - training_base_);
   }
   PoseVector target = training_base_;
   if (cycle >= motion_from) {
@@ -255,6 +247,20 @@ void ComputeStage::training_step(const ActiveModel& model, const SignalFrame& fr
     target += plan_.offset_at(static_cast<double>(cycle - motion_from) * plan_.cycle_s);
   }
   apply(target - cmd_.offset, p, now_ns);
+}
+
+void ComputeStage::record_row(const SignalFrame& frame, std::int64_t now_ns, bool nominal,
+                              const PoseVector& commanded) noexcept {
+  sample_.loop_state = cmd_.state;
+  sample_.ipoc = cmd_.ipoc;
+  sample_.t_ns = now_ns;
+  sample_.nominal = nominal;
+  sample_.pose = robot_pose_;
+  sample_.commanded = commanded;
+  sample_.count = frame.count;
+  sample_.values = frame.values;
+  sample_.state = frame.state;
+  sample_ready_ = true;
 }
 
 const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const SignalFrame& frame,
@@ -297,6 +303,14 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
     for (std::uint32_t j = 0; j < model.dofs; ++j) {
       cmd_.delta_r[static_cast<Eigen::Index>(model.dof[j])] = dr[j];
     }
+  }
+
+  // The control trace: every cycle outside a training (positioning, tracking, holding, idle),
+  // whatever this step then decides, with the packet's pose and all the frame's signals, also
+  // those the model does not use: an added sensor is learnt from them, a replaced one
+  // re-taught.
+  if (cmd_.state != LoopState::kTraining && frame.sequence != 0 && has_robot_pose_) {
+    record_row(frame, now_ns, false, cmd_.offset);
   }
 
   if (moving(cmd_.state) && link_.fault != LinkFault::kNone) {

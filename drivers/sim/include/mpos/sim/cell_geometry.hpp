@@ -45,6 +45,10 @@ struct CellGeometry {
 
   // The cell of the paper's Fig. 4 (see the file comment). Deterministic.
   static CellGeometry paper_fig4();
+  // A fifth sensor an integrator adds later (paper 5.2), "s5": a second one on the box's +X
+  // face, 80 mm from s3 in Y and 60 mm lower, so it sees X (and, as s3 does, a tenth of Y)
+  // and can stand in for s3 when s3 fails.
+  static DistanceSensor added_x_sensor();
 
   // The noise-free distance each sensor measures with the tool at `tool_pose`; NaN where the
   // beam misses the box or the distance is outside the sensor's range.

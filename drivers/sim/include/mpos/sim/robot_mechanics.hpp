@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "mpos/hal/pose.hpp"
-#include "mpos/sim/gaussian_noise.hpp"
+#include "mpos/training/gaussian_noise.hpp"
 
 namespace mpos::sim {
 

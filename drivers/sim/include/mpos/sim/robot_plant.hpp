@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "mpos/hal/pose.hpp"
-#include "mpos/sim/gaussian_noise.hpp"
 #include "mpos/sim/robot_mechanics.hpp"
+#include "mpos/training/gaussian_noise.hpp"
 
 namespace mpos::sim {
 

@@ -23,8 +23,8 @@
 
 #include "mpos/hal/pose.hpp"
 #include "mpos/sim/cell_geometry.hpp"
-#include "mpos/sim/gaussian_noise.hpp"
 #include "mpos/sim/robot_plant.hpp"
+#include "mpos/training/gaussian_noise.hpp"
 
 namespace mpos::sim {
 
@@ -65,14 +65,18 @@ class SimulatedCell {
   PoseVector target_pose() const;
 
   // One sample of every sensor at the current tool pose: ideal distance + noise, rounded to the
-  // sensor's decimals (NaN where the beam misses or is out of range), then the faults applied:
-  // kDead reads 0.0 (a broken analog sensor), kFrozen repeats the last value it gave before it
-  // froze, kNaN gives NaN. Every call draws new noise.
+  // sensor's decimals, plus its zero offset (NaN where the beam misses or is out of range), then
+  // the faults applied: kDead reads 0.0 (a broken analog sensor), kFrozen repeats the last value it
+  // gave before it froze, kNaN gives NaN. Every call draws new noise.
   Eigen::VectorXd sensor_readings();
 
   // Throws std::out_of_range for a sensor index beyond sensor_count().
   void set_sensor_fault(std::size_t sensor, SensorFault fault);
   SensorFault sensor_fault(std::size_t sensor) const { return faults_.at(sensor); }
+  // A replaced sensor of the same kind: it measures the same distances offset by `zero_mm`
+  // (mounting and calibration differ). Throws std::out_of_range as set_sensor_fault does.
+  void set_sensor_zero(std::size_t sensor, double zero_mm);
+  double sensor_zero(std::size_t sensor) const { return zero_.at(sensor); }
 
   // Tool pose minus target (see the file comment): X Y Z in mm, A B C in deg.
   PoseVector true_error() const;
@@ -92,7 +96,8 @@ class SimulatedCell {
   Eigen::Isometry3d motion_ = Eigen::Isometry3d::Identity();  // the current part's offset M
   Eigen::Isometry3d taught_ = Eigen::Isometry3d::Identity();  // reference tool pose (M = I)
   std::vector<SensorFault> faults_;
-  Eigen::VectorXd last_;  // the last value each sensor gave while healthy (for kFrozen)
+  std::vector<double> zero_;  // each sensor's zero offset, mm
+  Eigen::VectorXd last_;      // the last value each sensor gave while healthy (for kFrozen)
   std::vector<bool> has_last_;
 };
 

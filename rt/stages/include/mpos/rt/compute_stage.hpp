@@ -25,8 +25,11 @@ struct ControlRequest {
   TrainingPlan plan;
 };
 
-// One row of the training trace, handed to the non-RT side through a ring.
+// One row of the training trace, handed to the non-RT side through a ring; outside a training,
+// one row of the control trace (paper 5.2), from which the non-RT side learns signals added
+// after the training and re-teaches replaced ones.
 struct TrainingSample {
+  LoopState loop_state = LoopState::kTraining;  // kTraining: a training row; else a control row
   std::uint64_t ipoc = 0;
   std::int64_t t_ns = 0;
   bool nominal = false;                  // in the nominal window: r0 and s0 are averaged over these
@@ -75,7 +78,7 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
   // tracking or done (the in-tolerance output; the stop criterion also asks for the hold time).
   bool in_tolerance(const ActiveModel& model) const noexcept;
 
-  // The training row the last step recorded, or nullptr.
+  // The training or control-trace row the last step recorded, or nullptr.
   const TrainingSample* training_sample() const noexcept {
     return sample_ready_ ? &sample_ : nullptr;
   }
@@ -88,6 +91,8 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
   bool converged(const ActiveModel& model) noexcept;
   void training_step(const ActiveModel& model, const SignalFrame& frame,
                      std::int64_t now_ns) noexcept;
+  void record_row(const SignalFrame& frame, std::int64_t now_ns, bool nominal,
+                  const PoseVector& commanded) noexcept;
   // Checks the safety limits and adds the increment; a violation is a fault and adds nothing.
   bool apply(const PoseVector& inc, const LoopParams& p, std::int64_t now_ns) noexcept;
   bool within_rate(const PoseVector& inc, const LoopParams& p, std::int64_t now,

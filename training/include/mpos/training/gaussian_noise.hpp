@@ -1,12 +1,13 @@
 #pragma once
 // A seeded normal-noise source that gives the same sequence on every platform and standard
 // library (std::normal_distribution does not: its algorithm is left to the implementation), so
-// a simulated trace is reproducible from its seed.
+// a simulated trace, or the predicted column of an added signal (added_signal.hpp), is
+// reproducible from its seed.
 
 #include <cmath>
 #include <cstdint>
 
-namespace mpos::sim {
+namespace mpos {
 
 class GaussianNoise {
  public:
@@ -52,4 +53,4 @@ class GaussianNoise {
   std::uint64_t state_[4]{};
 };
 
-}  // namespace mpos::sim
+}  // namespace mpos
