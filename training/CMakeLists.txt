@@ -2,7 +2,9 @@
 # the file pieces every non-RT writer shares: the atomic file write (atomic_file.hpp), the CSV
 # reader and writer (csv.hpp), numbers as std::string (number_text.hpp, over mpos_text).
 add_library(mpos_training
+  src/alignment_model.cpp
   src/atomic_file.cpp
+  src/column_selection.cpp
   src/csv.cpp
   src/file_error.cpp
   src/model_file.cpp
@@ -15,6 +17,7 @@ add_library(mpos_training
   src/singular_values.cpp
   src/solver.cpp
   src/tall_qr.cpp
+  src/trace_alignment.cpp
   src/trace_file.cpp
   src/training_profile.cpp)
 target_include_directories(mpos_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -38,4 +41,6 @@ if(MPOS_BUILD_TESTS)
   # src/ too: test_singular_values and test_tall_qr check detail:: pieces of the solve directly.
   target_include_directories(training_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
                                                     ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  # Traces with a known delay and backlash come from the simulated cell (drivers/sim).
+  mpos_add_gtest(trace_alignment_tests tests/test_trace_alignment.cpp LIBS mpos_training mpos_sim)
 endif()

@@ -36,6 +36,9 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
                   "Write the model here (JSON, written atomically; not over the trace)");
   cmd->add_flag("--json", args.json, "Print the model as JSON instead of the table");
   cmd->add_flag("--strict", args.strict, "Exit 3 when any DOF is poorly observable");
+  cmd->add_flag("--no-align", args.no_align,
+                "Solve the rows as recorded (the paper's plain solve), without estimating and "
+                "removing the sensor delay and the robot's backlash");
   cmd->add_option("--min-r2", args.min_r2,
                   "A DOF whose R^2 is below this is named poorly observable")
       ->capture_default_str()
@@ -53,6 +56,7 @@ int run_solve(const SolveArgs& args) {
   SolveOptions options;
   options.min_r2 = args.min_r2;
   options.rank_tolerance = args.rank_tolerance;
+  options.align = !args.no_align;
   if (!args.out.empty() && same_file(args.out, args.trace)) {
     std::cerr << "mpos solve: --out " << args.out << " is the trace being read (--trace "
               << args.trace << "): the model would replace it; write the model to another file\n";
@@ -84,6 +88,10 @@ int run_solve(const SolveArgs& args) {
   } catch (const NoSolution& e) {
     std::cerr << "mpos solve: no usable solution from " << args.trace << ": " << e.what() << "\n";
     return kExitNoSolution;
+  } catch (const std::invalid_argument& e) {
+    // The alignment's check of the trace (sample times that do not increase).
+    std::cerr << "mpos solve: " << args.trace << ": " << e.what() << "\n";
+    return kExitBadInput;
   }
 
   ModelProvenance provenance;

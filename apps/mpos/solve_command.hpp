@@ -13,6 +13,7 @@ struct SolveArgs {
   std::string out;
   bool json = false;
   bool strict = false;
+  bool no_align = false;
   double min_r2 = 0.9;
   double rank_tolerance = 0.1;
 };

@@ -150,6 +150,7 @@ TrainingOutcome TrainingSession::finish() const {
     out.response =
         fit_robot_response(commanded, ds * out.solution.jacobian, cfg_.robot.cycle_ms / 1000.0);
   }
+  options.alignment = out.solution.alignment;  // the variants correct the trace as it did
   for (const std::string& name : out.solution.signals) {
     out.without.push_back(
         solve_variant(out.trace, out.solution.signals, out.solution.dofs, {name}, options));

@@ -108,6 +108,58 @@ class ModelReader {
   const std::string& source_;
 };
 
+json alignment_json(const TraceAlignment& a) {
+  json backlash = json::object();
+  for (std::size_t j = 0; j < a.dofs.size(); ++j) {
+    backlash[std::string(dof_name(a.dofs[j]))] = a.backlash[static_cast<Eigen::Index>(j)];
+  }
+  json out = {{"applied", a.applied},
+              {"delay_s", a.delay_s},
+              {"delay_cycles", a.delay_cycles},
+              {"cycle_s", a.cycle_s},
+              {"backlash", backlash},
+              {"mean_square_before", a.mean_square_before},
+              {"mean_square_after", a.mean_square_after}};
+  if (!a.reason.empty()) {
+    out["reason"] = a.reason;
+  }
+  return out;
+}
+
+// The optional "alignment" key (absent from models solved before it existed).
+TraceAlignment parse_alignment(const json& v, const ModelReader& r) {
+  if (!v.is_object() || !v.contains("applied") || !v["applied"].is_boolean() ||
+      !v.contains("delay_s") || !v.contains("backlash") || !v["backlash"].is_object()) {
+    r.fail("alignment",
+           "expected {\"applied\": true|false, \"delay_s\": seconds, "
+           "\"backlash\": {\"X\": mm, ...}, ...}");
+  }
+  TraceAlignment a;
+  a.applied = v["applied"].get<bool>();
+  a.delay_s = r.number(v["delay_s"], "alignment.delay_s");
+  if (v.contains("cycle_s")) {
+    a.cycle_s = r.number(v["cycle_s"], "alignment.cycle_s");
+  }
+  a.delay_cycles = a.cycle_s > 0.0 ? a.delay_s / a.cycle_s : 0.0;
+  a.backlash.resize(static_cast<Eigen::Index>(v["backlash"].size()));
+  for (const auto& [name, value] : v["backlash"].items()) {
+    const auto dof = dof_from_name(name);
+    if (!dof) {
+      r.fail("alignment.backlash", "unknown DOF '" + name + "'");
+    }
+    const double b = r.number(value, "alignment.backlash." + name);
+    if (b < 0.0) {
+      r.fail("alignment.backlash." + name, "a backlash cannot be negative");
+    }
+    a.backlash[static_cast<Eigen::Index>(a.dofs.size())] = b;
+    a.dofs.push_back(*dof);
+  }
+  if (v.contains("reason") && v["reason"].is_string()) {
+    a.reason = v["reason"].get<std::string>();
+  }
+  return a;
+}
+
 }  // namespace
 
 std::string format_model(const Solution& s, const ModelProvenance& p) {
@@ -133,7 +185,12 @@ std::string format_model(const Solution& s, const ModelProvenance& p) {
   doc["source_trace"] = p.source_trace;
   doc["source_trace_fnv1a64"] = p.trace_digest;
   doc["created"] = p.created;
-  doc["options"] = {{"min_r2", p.options.min_r2}, {"rank_tolerance", p.options.rank_tolerance}};
+  doc["options"] = {{"min_r2", p.options.min_r2},
+                    {"rank_tolerance", p.options.rank_tolerance},
+                    {"align", p.options.align}};
+  if (s.alignment) {
+    doc["alignment"] = alignment_json(*s.alignment);
+  }
   if (p.response) {
     doc["response"] = {{"delay_cycles", p.response->delay_cycles},
                        {"lag_s", p.response->lag_s},
@@ -253,6 +310,15 @@ Model parse_model(std::string_view text, const std::string& source) {
     if (o.contains("rank_tolerance")) {
       model.rank_tolerance = r.number(o["rank_tolerance"], "options.rank_tolerance");
     }
+    if (o.contains("align")) {
+      if (!o["align"].is_boolean()) {
+        r.fail("options.align", "expected true or false, found " + o["align"].dump());
+      }
+      model.align = o["align"].get<bool>();
+    }
+  }
+  if (doc.contains("alignment")) {
+    model.alignment = parse_alignment(doc["alignment"], r);
   }
   if (doc.contains("response")) {
     const json& resp = doc["response"];

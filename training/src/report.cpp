@@ -24,6 +24,22 @@ std::string join(const std::vector<std::string>& items) {
   return out;
 }
 
+// Delay and backlash (paper 4.2, Fig. 3), applied or not and why.
+std::string alignment_line(const Solution& s) {
+  if (!s.alignment) {
+    return "alignment: off (the rows as recorded)";
+  }
+  const TraceAlignment& a = *s.alignment;
+  std::string out = "alignment: sensor delay " + format_fixed(a.delay_s * 1e3, 2) + " ms (" +
+                    format_fixed(a.delay_cycles, 2) + " cycles), backlash";
+  for (std::size_t j = 0; j < a.dofs.size(); ++j) {
+    out += std::string(j == 0 ? " " : ", ") + std::string(dof_name(a.dofs[j])) + " " +
+           format_fixed(a.backlash[static_cast<Eigen::Index>(j)], 4) +
+           (is_rotational(a.dofs[j]) ? " deg" : " mm");
+  }
+  return out + (a.applied ? "; applied" : "; not applied: " + a.reason);
+}
+
 }  // namespace
 
 std::string format_report(const Solution& s, const std::string& source) {
@@ -40,7 +56,8 @@ std::string format_report(const Solution& s, const std::string& source) {
   std::string out = "mpos solve: " + source + "\n";
   out += "  samples: " + std::to_string(s.samples_used) + " used, " +
          std::to_string(s.samples_excluded) + " excluded (invalid signal values)\n";
-  out += "  DOFs: " + join(dof_list) + "    signals: " + join(s.signals) + "\n\n";
+  out += "  DOFs: " + join(dof_list) + "    signals: " + join(s.signals) + "\n";
+  out += "  " + alignment_line(s) + "\n\n";
 
   out += "Jacobian J (row i: signal i, column j: DOF j; dr = J^T * ds), paper eq. (10)\n";
   out += std::string(name_width + 2, ' ');

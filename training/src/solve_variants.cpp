@@ -54,6 +54,11 @@ ModelVariantSolution solve_variant(const Trace& trace, const std::vector<std::st
     return v;
   }
   SolveOptions o = options;
+  if (o.align && !o.alignment) {
+    // The model's alignment, from all of its signals, not one of the rest: every variant
+    // corrects the trace as the full solve did.
+    o.alignment = estimate_alignment(trace, signal_columns(trace, signals));
+  }
   o.signal_columns = signal_columns(trace, kept);
   o.dof_columns = dof_columns(trace, dofs);
   Solution s;

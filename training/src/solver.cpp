@@ -3,47 +3,25 @@
 #include <algorithm>
 #include <cmath>
 
+#include "column_selection.hpp"
 #include "mpos/training/number_text.hpp"
 #include "mpos/training/solver.hpp"
+#include "mpos/training/trace_alignment.hpp"
 
 namespace mpos {
-
-namespace {
-
-std::vector<std::size_t> resolve_columns(const std::vector<std::size_t>& requested,
-                                         std::size_t available, const char* what) {
-  if (requested.empty()) {
-    std::vector<std::size_t> all(available);
-    for (std::size_t i = 0; i < available; ++i) {
-      all[i] = i;
-    }
-    return all;
-  }
-  for (std::size_t i = 0; i < requested.size(); ++i) {
-    if (requested[i] >= available) {
-      throw std::invalid_argument(std::string(what) + " index " + std::to_string(requested[i]) +
-                                  " is out of range (the trace has " + std::to_string(available) +
-                                  ")");
-    }
-    if (std::find(requested.begin(), requested.begin() + static_cast<std::ptrdiff_t>(i),
-                  requested[i]) != requested.begin() + static_cast<std::ptrdiff_t>(i)) {
-      throw std::invalid_argument(std::string(what) + " index " + std::to_string(requested[i]) +
-                                  " is selected twice");
-    }
-  }
-  return requested;
-}
-
-}  // namespace
 
 bool Solution::all_observable() const {
   return std::none_of(dof_figures.begin(), dof_figures.end(),
                       [](const DofFigures& d) { return d.poorly_observable; });
 }
 
-Solution solve(const Trace& trace, const SolveOptions& options) {
-  const auto dof_cols = resolve_columns(options.dof_columns, trace.dofs.size(), "DOF");
-  const auto sig_cols = resolve_columns(options.signal_columns, trace.signals.size(), "signal");
+namespace {
+
+// The paper's solve of the trace's rows as they are.
+Solution solve_rows(const Trace& trace, const SolveOptions& options) {
+  const auto dof_cols = detail::resolve_columns(options.dof_columns, trace.dofs.size(), "DOF");
+  const auto sig_cols =
+      detail::resolve_columns(options.signal_columns, trace.signals.size(), "signal");
   const auto k = static_cast<Eigen::Index>(trace.samples());
   const auto m = static_cast<Eigen::Index>(dof_cols.size());
   const auto n = static_cast<Eigen::Index>(sig_cols.size());
@@ -120,6 +98,24 @@ Solution solve(const Trace& trace, const SolveOptions& options) {
   }
   // What reading the trace found (e.g. no end line: it may be cut) comes first.
   solution.warnings.insert(solution.warnings.begin(), trace.warnings.begin(), trace.warnings.end());
+  return solution;
+}
+
+}  // namespace
+
+Solution solve(const Trace& trace, const SolveOptions& options) {
+  if (!options.align) {
+    return solve_rows(trace, options);
+  }
+  const auto sig_cols =
+      detail::resolve_columns(options.signal_columns, trace.signals.size(), "signal");
+  // Estimated once per trace by the caller when several solves share it (the drop-model
+  // re-solves), so that all of them correct the trace the same way.
+  const TraceAlignment alignment =
+      options.alignment ? *options.alignment : estimate_alignment(trace, sig_cols);
+  Solution solution = alignment.applied ? solve_rows(align_trace(trace, alignment), options)
+                                        : solve_rows(trace, options);
+  solution.alignment = alignment;
   return solution;
 }
 

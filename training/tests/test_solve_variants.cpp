@@ -18,6 +18,7 @@ TEST(SolveVariant, DroppingARedundantSignalGivesTheSameJAsSolvingWithoutIt) {
   ASSERT_TRUE(v.observable) << v.reason;
   SolveOptions direct;
   direct.signal_columns = {1, 2, 3};
+  direct.alignment = solve(t).alignment;  // the variant corrects the trace as the full solve
   const Solution s = solve(t, direct);
   EXPECT_EQ(v.jacobian.row(0).norm(), 0.0);  // s1's row
   EXPECT_LT((v.jacobian.bottomRows(3) - s.jacobian).cwiseAbs().maxCoeff(), 1e-15);

@@ -10,6 +10,14 @@
 namespace mpos {
 namespace {
 
+// The paper's solve of the rows as recorded: these cases check it against hand-computed and
+// known values.
+SolveOptions plain() {
+  SolveOptions o;
+  o.align = false;
+  return o;
+}
+
 using testing::trace_from_deltas;
 using testing::training_moves;
 
@@ -34,7 +42,7 @@ bool contains(const std::vector<std::string>& warnings, const std::string& text)
 TEST(Solver, RecoversAKnownJacobianFromANoiseFreeTrace) {
   const Eigen::MatrixXd dr = training_moves(3, 300, 5.0);
   const Eigen::MatrixXd g = sensitivity_3x3();
-  const Solution s = solve(trace_from_deltas(kXyz, dr, dr * g));
+  const Solution s = solve(trace_from_deltas(kXyz, dr, dr * g), plain());
   // ΔR = ΔS·J with ΔS = ΔR·G, so J = G⁻¹.
   const Eigen::MatrixXd expected = g.inverse();
   EXPECT_LT((s.jacobian - expected).cwiseAbs().maxCoeff(), 1e-9) << s.jacobian;
@@ -55,7 +63,7 @@ TEST(Solver, RedundantNoiseFreeSignalsStillFitExactlyWithoutAWildJacobian) {
   Eigen::MatrixXd g(3, 4);
   g.leftCols(3) = sensitivity_3x3();
   g.col(3) = 0.5 * g.col(0) + 0.5 * g.col(1);
-  const Solution s = solve(trace_from_deltas(kXyz, dr, dr * g));
+  const Solution s = solve(trace_from_deltas(kXyz, dr, dr * g), plain());
   EXPECT_EQ(s.rank, 3U);
   EXPECT_LT(s.jacobian.cwiseAbs().maxCoeff(), 2.0) << s.jacobian;
   EXPECT_NEAR(s.r2.minCoeff(), 1.0, 1e-9);
@@ -72,7 +80,7 @@ TEST(Solver, TheNoisierOfTwoEquivalentSignalsGetsTheSmallerWeight) {
     ds(i, 0) = dr(i, 0) + 0.05 * unit(rng);  // noisy
     ds(i, 1) = dr(i, 0) + 0.01 * unit(rng);  // quiet
   }
-  const Solution s = solve(trace_from_deltas({Dof::X}, dr, ds));
+  const Solution s = solve(trace_from_deltas({Dof::X}, dr, ds), plain());
   const double noisy = s.jacobian(0, 0);
   const double quiet = s.jacobian(1, 0);
   EXPECT_GT(quiet, 10.0 * noisy) << s.jacobian.transpose();
@@ -91,7 +99,7 @@ TEST(Solver, CoefficientOfDeterminationMatchesAHandComputedCase) {
   dr << -2.1, -0.9, 0.3, 1.0, 1.9;
   Eigen::MatrixXd ds(5, 1);
   ds << -2.0, -1.0, 0.0, 1.0, 2.0;
-  const Solution s = solve(trace_from_deltas({Dof::X}, dr, ds));
+  const Solution s = solve(trace_from_deltas({Dof::X}, dr, ds), plain());
   EXPECT_NEAR(s.jacobian(0, 0), 0.99, 1e-12);
   EXPECT_NEAR(s.r2[0], 1.0 - 0.119 / 9.912, 1e-12);
   EXPECT_NEAR(s.r2[0], 0.987994350282, 1e-11);
@@ -107,7 +115,7 @@ TEST(Solver, TotalQualityIsTheProductOfTheDofQualities) {
   for (Eigen::Index i = 0; i < ds.size(); ++i) {
     ds.data()[i] += 0.05 * unit(rng);
   }
-  const Solution s = solve(trace_from_deltas(kXyz, dr, ds));
+  const Solution s = solve(trace_from_deltas(kXyz, dr, ds), plain());
   EXPECT_NEAR(s.r2_total, s.r2[0] * s.r2[1] * s.r2[2], 1e-15);
   EXPECT_LT(s.r2_total, 1.0);
   EXPECT_GT(s.r2.minCoeff(), 0.99);
@@ -183,7 +191,7 @@ TEST(Solver, AFlatSignalGetsNoWeight) {
   Eigen::MatrixXd ds(dr.rows(), 4);
   ds.leftCols(3) = dr * sensitivity_3x3();
   ds.col(3).setZero();  // a dead sensor that reads its nominal value throughout
-  const Solution s = solve(trace_from_deltas(kXyz, dr, ds));
+  const Solution s = solve(trace_from_deltas(kXyz, dr, ds), plain());
   EXPECT_EQ(s.rank, 3U);
   EXPECT_EQ(s.jacobian.row(3).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_TRUE(contains(s.warnings, "signal s4 does not change"));
@@ -202,7 +210,7 @@ TEST(Solver, DuplicatedSignalsShareTheirWeight) {
     }
   }
   ds.col(3) = ds.col(0);  // the same source configured twice
-  const Solution s = solve(trace_from_deltas(kXyz, dr, ds));
+  const Solution s = solve(trace_from_deltas(kXyz, dr, ds), plain());
   EXPECT_EQ(s.rank, 3U);
   EXPECT_NEAR(s.jacobian(0, 1), s.jacobian(3, 1), 1e-9);
   EXPECT_LT(s.jacobian.cwiseAbs().maxCoeff(), 1.1) << s.jacobian;
@@ -258,7 +266,7 @@ TEST(Solver, NamesADofTheSensorsDoNotSee) {
   for (Eigen::Index i = 0; i < ds.size(); ++i) {
     ds.data()[i] += 0.02 * unit(rng);
   }
-  const Solution s = solve(trace_from_deltas(kXyz, dr, ds));
+  const Solution s = solve(trace_from_deltas(kXyz, dr, ds), plain());
   EXPECT_FALSE(s.all_observable());
   EXPECT_FALSE(s.dof_figures[0].poorly_observable);
   ASSERT_TRUE(s.dof_figures[2].poorly_observable);
@@ -278,7 +286,7 @@ TEST(Solver, NamesDofsTheSensorsCannotTellApart) {
   for (Eigen::Index i = 0; i < ds.size(); ++i) {
     ds.data()[i] += 0.01 * unit(rng);
   }
-  const Solution s = solve(trace_from_deltas({Dof::X, Dof::Y}, dr, ds));
+  const Solution s = solve(trace_from_deltas({Dof::X, Dof::Y}, dr, ds), plain());
   ASSERT_TRUE(s.dof_figures[1].poorly_observable);
   EXPECT_NE(s.dof_figures[1].reason.find("cannot be told apart"), std::string::npos)
       << s.dof_figures[1].reason;

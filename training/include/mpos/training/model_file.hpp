@@ -5,7 +5,8 @@
 // m numbers: row i is signal i, column j is DOF j, as eq. 10), r2 (m), r2_total,
 // singular_values, samples_used, samples_excluded, source_trace, created. Also written:
 // condition_number (null when ΔS is singular), rank, poorly_observable, signal_figures,
-// warnings and the solve options.
+// warnings and the solve options; optional: alignment (the estimated sensor delay and
+// backlash per DOF, and whether the solve applied them; trace_alignment.hpp) and response.
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -45,6 +46,10 @@ struct Model {
   std::string trace_digest;  // source_trace_fnv1a64; empty if the file had none
   double min_r2 = 0.9;       // the options the model was solved with
   double rank_tolerance = 0.1;
+  // Whether the model was solved on the aligned trace (options.align; false for older files,
+  // which were solved plain) and with what delay and backlash ("alignment", when written).
+  bool align = false;
+  std::optional<TraceAlignment> alignment;
   std::optional<RobotResponse> response;
 };
 

@@ -8,12 +8,14 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "mpos/hal/dof.hpp"
 #include "mpos/training/trace.hpp"
+#include "mpos/training/trace_alignment.hpp"
 
 namespace mpos {
 
@@ -28,6 +30,13 @@ struct SolveOptions {
   // them is what makes a J wild. The default is far below what real, noisy signals reach, so it
   // only removes exact or near-exact linear dependencies.
   double rank_tolerance = 0.1;
+  // Solve on the aligned, backlash-corrected samples (trace_alignment.hpp): each sensor row
+  // paired with the pose at its own sampling time, the play taken out of the poses. Off gives
+  // the paper's plain solve of the rows as recorded.
+  bool align = true;
+  // With align: this alignment instead of estimating one, so that re-solves of the same trace
+  // (the drop-model variants) correct it exactly as the full solve did.
+  std::optional<TraceAlignment> alignment;
 };
 
 struct SignalFigures {
@@ -67,6 +76,8 @@ struct Solution {
   std::vector<SignalFigures> signal_figures;
   std::vector<DofFigures> dof_figures;
   std::vector<std::string> warnings;
+  // With SolveOptions::align: the estimated delay and backlash and whether they were applied.
+  std::optional<TraceAlignment> alignment;
 
   bool all_observable() const;
 };
