@@ -109,15 +109,12 @@ class ModelReader {
 };
 
 json alignment_json(const TraceAlignment& a) {
-  json backlash = json::object();
-  for (std::size_t j = 0; j < a.dofs.size(); ++j) {
-    backlash[std::string(dof_name(a.dofs[j]))] = a.backlash[static_cast<Eigen::Index>(j)];
-  }
   json out = {{"applied", a.applied},
               {"delay_s", a.delay_s},
               {"delay_cycles", a.delay_cycles},
               {"cycle_s", a.cycle_s},
-              {"backlash", backlash},
+              {"dof", dof_names(a.dofs)},
+              {"backlash", to_array(a.backlash)},
               {"mean_square_before", a.mean_square_before},
               {"mean_square_after", a.mean_square_after}};
   if (!a.reason.empty()) {
@@ -129,10 +126,12 @@ json alignment_json(const TraceAlignment& a) {
 // The optional "alignment" key (absent from models solved before it existed).
 TraceAlignment parse_alignment(const json& v, const ModelReader& r) {
   if (!v.is_object() || !v.contains("applied") || !v["applied"].is_boolean() ||
-      !v.contains("delay_s") || !v.contains("backlash") || !v["backlash"].is_object()) {
+      !v.contains("delay_s") || !v.contains("dof") || !v["dof"].is_array() ||
+      !v.contains("backlash") || !v["backlash"].is_array() ||
+      v["backlash"].size() != v["dof"].size()) {
     r.fail("alignment",
-           "expected {\"applied\": true|false, \"delay_s\": seconds, "
-           "\"backlash\": {\"X\": mm, ...}, ...}");
+           "expected {\"applied\": true|false, \"delay_s\": seconds, \"dof\": "
+           "[names], \"backlash\": [one per DOF], ...}");
   }
   TraceAlignment a;
   a.applied = v["applied"].get<bool>();
@@ -141,17 +140,18 @@ TraceAlignment parse_alignment(const json& v, const ModelReader& r) {
     a.cycle_s = r.number(v["cycle_s"], "alignment.cycle_s");
   }
   a.delay_cycles = a.cycle_s > 0.0 ? a.delay_s / a.cycle_s : 0.0;
-  a.backlash.resize(static_cast<Eigen::Index>(v["backlash"].size()));
-  for (const auto& [name, value] : v["backlash"].items()) {
-    const auto dof = dof_from_name(name);
+  a.backlash.resize(static_cast<Eigen::Index>(v["dof"].size()));
+  for (std::size_t j = 0; j < v["dof"].size(); ++j) {
+    const json& name = v["dof"][j];
+    const auto dof = name.is_string() ? dof_from_name(name.get<std::string>()) : std::nullopt;
     if (!dof) {
-      r.fail("alignment.backlash", "unknown DOF '" + name + "'");
+      r.fail("alignment.dof", "unknown DOF " + name.dump());
     }
-    const double b = r.number(value, "alignment.backlash." + name);
+    const double b = r.number(v["backlash"][j], "alignment.backlash");
     if (b < 0.0) {
-      r.fail("alignment.backlash." + name, "a backlash cannot be negative");
+      r.fail("alignment.backlash", "a backlash cannot be negative, found " + format_number(b));
     }
-    a.backlash[static_cast<Eigen::Index>(a.dofs.size())] = b;
+    a.backlash[static_cast<Eigen::Index>(j)] = b;
     a.dofs.push_back(*dof);
   }
   if (v.contains("reason") && v["reason"].is_string()) {

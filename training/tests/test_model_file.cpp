@@ -65,6 +65,49 @@ TEST(ModelFile, RoundTripsTheModel) {
   EXPECT_EQ(m.source_trace, "traces/cell1.csv");
 }
 
+TEST(ModelFile, RecordsTheAlignmentAndLoadsFilesWithoutIt) {
+  Solution s = small_solution();
+  ASSERT_TRUE(s.alignment);
+  s.alignment->applied = true;
+  s.alignment->delay_s = 0.0061;
+  s.alignment->delay_cycles = 0.0061 / 0.012;
+  s.alignment->cycle_s = 0.012;
+  s.alignment->backlash << 0.15, 0.3;
+  const std::string text = format_model(s, provenance());
+  const nlohmann::json doc = nlohmann::json::parse(text);
+  EXPECT_EQ(doc["options"]["align"], true);
+  EXPECT_EQ(doc["alignment"]["dof"], nlohmann::json::parse(R"(["X","Z"])"));
+  const Model m = parse_model(text, "model.json");
+  EXPECT_TRUE(m.align);
+  ASSERT_TRUE(m.alignment);
+  EXPECT_TRUE(m.alignment->applied);
+  EXPECT_EQ(m.alignment->delay_s, 0.0061);
+  EXPECT_DOUBLE_EQ(m.alignment->delay_cycles, 0.0061 / 0.012);
+  EXPECT_EQ(m.alignment->dofs, s.dofs);
+  EXPECT_EQ(m.alignment->backlash, s.alignment->backlash);
+
+  // A model written before the alignment existed: solved plain, no alignment key.
+  nlohmann::json old = doc;
+  old.erase("alignment");
+  old["options"].erase("align");
+  const Model plain = parse_model(old.dump(), "model.json");
+  EXPECT_FALSE(plain.align);
+  EXPECT_FALSE(plain.alignment);
+
+  nlohmann::json bad = doc;
+  bad["alignment"]["backlash"][1] = -0.1;
+  expect_error(bad.dump(), "alignment.backlash");
+  bad = doc;
+  bad["alignment"]["dof"][0] = "Q";
+  expect_error(bad.dump(), "unknown DOF \"Q\"");
+  bad = doc;
+  bad["alignment"]["backlash"] = {0.1};
+  expect_error(bad.dump(), "key 'alignment'");
+  bad = doc;
+  bad["options"]["align"] = "yes";
+  expect_error(bad.dump(), "options.align");
+}
+
 TEST(ModelFile, RejectsBrokenFiles) {
   const std::string good = format_model(small_solution(), provenance());
   expect_error("{ \"format\": ", "not valid JSON");
