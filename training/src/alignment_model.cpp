@@ -7,41 +7,23 @@
 
 namespace mpos::detail {
 
-Eigen::MatrixXd poses_at_sensor_times(const Trace& trace, double delay,
-                                      std::vector<Eigen::Index>& rows) {
+Eigen::MatrixXd poses_at_sensor_times(const Trace& trace, double delay) {
   const Eigen::Index k = trace.t.size();
-  rows.clear();
-  if (k == 0) {
-    return Eigen::MatrixXd(0, trace.r.cols());
-  }
-  const double first = trace.t[0];
-  const double last = trace.t[k - 1];
-  // A shift that lands on a sample time up to rounding counts as that sample.
-  const double slack = 1e-9 * (std::abs(last - first) + 1e-9);
-  std::vector<Eigen::Index> segment;  // the left end of each kept row's interval
-  Eigen::Index left = 0;
+  Eigen::MatrixXd poses(k, trace.r.cols());
+  Eigen::Index left = 0;  // the interval [t_left, t_left+1] that holds the shifted time
   for (Eigen::Index i = 0; i < k; ++i) {
     const double u = trace.t[i] - delay;
-    if (u < first - slack || u > last + slack) {
-      continue;
-    }
     while (left + 2 < k && trace.t[left + 1] <= u) {
       ++left;
     }
-    rows.push_back(i);
-    segment.push_back(left);
-  }
-  Eigen::MatrixXd poses(static_cast<Eigen::Index>(rows.size()), trace.r.cols());
-  for (std::size_t n = 0; n < rows.size(); ++n) {
-    const Eigen::Index a = segment[n];
-    const Eigen::Index row = static_cast<Eigen::Index>(n);
-    if (k == 1) {
-      poses.row(row) = trace.r.row(0);
-      continue;
+    if (k == 1 || u <= trace.t[0]) {
+      poses.row(i) = trace.r.row(0);
+    } else if (u >= trace.t[k - 1]) {
+      poses.row(i) = trace.r.row(k - 1);
+    } else {
+      const double w = (u - trace.t[left]) / (trace.t[left + 1] - trace.t[left]);
+      poses.row(i) = (1.0 - w) * trace.r.row(left) + w * trace.r.row(left + 1);
     }
-    const double u = trace.t[rows[n]] - delay;
-    const double w = std::clamp((u - trace.t[a]) / (trace.t[a + 1] - trace.t[a]), 0.0, 1.0);
-    poses.row(row) = (1.0 - w) * trace.r.row(a) + w * trace.r.row(a + 1);
   }
   return poses;
 }

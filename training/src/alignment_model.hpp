@@ -9,10 +9,10 @@
 
 namespace mpos::detail {
 
-// Poses interpolated at t_i − delay for the rows whose shifted time lies within the trace's
-// time span; `rows` gets their indices (ascending). t must be strictly increasing.
-Eigen::MatrixXd poses_at_sensor_times(const Trace& trace, double delay,
-                                      std::vector<Eigen::Index>& rows);
+// The reported poses interpolated at each row's sensor sampling time t_i − delay (t strictly
+// increasing). Before the first sample the first pose holds, after the last the last: a trace
+// starts and ends at rest, and dropping those rows would change the solve's sample count.
+Eigen::MatrixXd poses_at_sensor_times(const Trace& trace, double delay);
 
 // The play state h (rows x m) of each DOF along the pose sequence (see trace_alignment.hpp):
 // with backlash[j] > 0 the play operator, otherwise the held direction of motion.

@@ -98,28 +98,6 @@ struct Candidate {
   double mean_square = kInf;
 };
 
-// The trace's rows that a candidate delay keeps, with their signals and validity.
-struct ShiftedRows {
-  Eigen::MatrixXd poses;
-  Eigen::MatrixXd signals;
-  std::vector<bool> valid;
-  Eigen::Index valid_count = 0;
-};
-
-ShiftedRows shifted_rows(const Trace& trace, const FitData& data, double delay) {
-  ShiftedRows out;
-  std::vector<Eigen::Index> rows;
-  out.poses = detail::poses_at_sensor_times(trace, delay, rows);
-  out.signals.resize(static_cast<Eigen::Index>(rows.size()), data.signals.cols());
-  out.valid.resize(rows.size());
-  for (std::size_t u = 0; u < rows.size(); ++u) {
-    out.signals.row(static_cast<Eigen::Index>(u)) = data.signals.row(rows[u]);
-    out.valid[u] = data.valid[static_cast<std::size_t>(rows[u])];
-    out.valid_count += out.valid[u] ? 1 : 0;
-  }
-  return out;
-}
-
 // b_j from the play columns' coefficients C (m x n) and the poses' G (m x n): the model makes
 // C_j = −(b_j/2)·G_j for every signal, so b_j is −2 times the noise-weighted projection.
 Eigen::VectorXd backlash_from(const Eigen::MatrixXd& g, const Eigen::MatrixXd& c,
@@ -136,24 +114,21 @@ Eigen::VectorXd backlash_from(const Eigen::MatrixXd& g, const Eigen::MatrixXd& c
 }
 
 Candidate evaluate(const Trace& trace, const FitData& data, double delay, int rounds) {
-  const ShiftedRows rows = shifted_rows(trace, data, delay);
-  const Eigen::Index m = rows.poses.cols();
+  const Eigen::MatrixXd poses = detail::poses_at_sensor_times(trace, delay);
+  const Eigen::Index m = poses.cols();
   Candidate c;
   c.delay = delay;
   c.backlash = Eigen::VectorXd::Zero(m);
-  if (rows.valid_count < 4 * m + 2) {
-    return c;  // a shift that leaves too few rows cannot win
-  }
-  Eigen::MatrixXd x(rows.poses.rows(), 2 * m);
-  x.leftCols(m) = rows.poses;
+  Eigen::MatrixXd x(poses.rows(), 2 * m);
+  x.leftCols(m) = poses;
   for (int round = 0; round < rounds; ++round) {
-    x.rightCols(m) = detail::play_state(rows.poses, c.backlash);
-    const detail::ForwardFit fit = detail::fit_forward(x, rows.signals, rows.valid, data.weights);
+    x.rightCols(m) = detail::play_state(poses, c.backlash);
+    const detail::ForwardFit fit = detail::fit_forward(x, data.signals, data.valid, data.weights);
     c.backlash =
         backlash_from(fit.coefficients.topRows(m), fit.coefficients.bottomRows(m), data.weights);
   }
-  c.mean_square = detail::fit_forward(detail::tool_poses(rows.poses, c.backlash), rows.signals,
-                                      rows.valid, data.weights)
+  c.mean_square = detail::fit_forward(detail::tool_poses(poses, c.backlash), data.signals,
+                                      data.valid, data.weights)
                       .weighted_mean_square;
   return c;
 }
@@ -223,7 +198,7 @@ TraceAlignment estimate_alignment(const Trace& trace,
     valid_rows += data.valid[static_cast<std::size_t>(i)] ? 1 : 0;
   }
   data.weights = noise_weights(data.signals);
-  if (valid_rows < 4 * m + 2 + 2 * static_cast<Eigen::Index>(options.max_delay_cycles)) {
+  if (valid_rows < 4 * m + 2) {
     a.reason =
         "too few valid samples (" + std::to_string(valid_rows) + ") to estimate delay and backlash";
     return a;
@@ -296,23 +271,9 @@ Trace align_trace(const Trace& trace, const TraceAlignment& alignment) {
     throw std::invalid_argument(
         "trace alignment: delay and backlash must be finite, backlash not negative");
   }
-  std::vector<Eigen::Index> rows;
-  const Eigen::MatrixXd poses = detail::poses_at_sensor_times(trace, alignment.delay_s, rows);
-  Trace out;
-  out.dofs = trace.dofs;
-  out.signals = trace.signals;
-  out.nominal_r = trace.nominal_r;
-  out.nominal_s = trace.nominal_s;
-  out.metadata = trace.metadata;
-  out.warnings = trace.warnings;
-  const auto kept = static_cast<Eigen::Index>(rows.size());
-  out.t.resize(kept);
-  out.s.resize(kept, trace.s.cols());
-  for (Eigen::Index u = 0; u < kept; ++u) {
-    out.t[u] = trace.t[rows[static_cast<std::size_t>(u)]];
-    out.s.row(u) = trace.s.row(rows[static_cast<std::size_t>(u)]);
-  }
-  out.r = detail::tool_poses(poses, alignment.backlash);
+  Trace out = trace;
+  out.r = detail::tool_poses(detail::poses_at_sensor_times(trace, alignment.delay_s),
+                             alignment.backlash);
   return out;
 }
 

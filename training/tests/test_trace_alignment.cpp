@@ -166,11 +166,13 @@ TEST(TraceAlignment, AlignedRowsPairSensorsWithThePoseAtTheirSamplingTime) {
 
   a.delay_s = 0.018;  // one and a half cycles
   const Trace shifted = align_trace(t, a);
-  ASSERT_EQ(shifted.samples(), t.samples() - 2);  // the first two rows have no pose before them
-  EXPECT_EQ(shifted.t[0], t.t[2]);
-  EXPECT_EQ(shifted.s.row(0), t.s.row(2));
+  ASSERT_EQ(shifted.samples(), t.samples());
+  EXPECT_EQ(shifted.t, t.t);
+  EXPECT_EQ(shifted.s, t.s);
+  EXPECT_EQ(shifted.r.row(0), t.r.row(0));  // before the first sample its pose holds
   for (Eigen::Index j = 0; j < 3; ++j) {
-    EXPECT_NEAR(shifted.r(100, j), 0.5 * (t.r(101, j) + t.r(100, j)), 1e-9);
+    EXPECT_NEAR(shifted.r(2, j), 0.5 * (t.r(0, j) + t.r(1, j)), 1e-9);
+    EXPECT_NEAR(shifted.r(100, j), 0.5 * (t.r(98, j) + t.r(99, j)), 1e-9);
   }
 
   a.delay_s = 0.0;

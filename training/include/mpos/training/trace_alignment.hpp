@@ -76,8 +76,8 @@ TraceAlignment estimate_alignment(const Trace& trace,
                                   const TraceAlignmentOptions& options = {});
 
 // The trace with each sensor row paired with the pose at its own sampling time (t_i − delay,
-// interpolated) and the play taken out of the poses (q above); rows whose sampling time falls
-// outside the trace's time span are dropped. Everything else is kept. Throws
+// interpolated; before the first sample the first pose holds, after the last the last) and the
+// play taken out of the poses (q above). Rows, times and signals are kept as they are. Throws
 // std::invalid_argument when the alignment is for other DOFs or the trace is malformed.
 Trace align_trace(const Trace& trace, const TraceAlignment& alignment);
 
