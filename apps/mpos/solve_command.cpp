@@ -9,6 +9,7 @@
 #include "mpos/training/report.hpp"
 #include "mpos/training/solver.hpp"
 #include "mpos/training/trace.hpp"
+#include "mpos/training/trace_alignment.hpp"
 #include "name_lists.hpp"
 #include "same_file.hpp"
 
@@ -73,6 +74,11 @@ int run_solve(const SolveArgs& args) {
     }
     if (!args.drop.empty()) {
       options.signal_columns = signals_without(trace, args.drop);
+      if (options.align) {
+        // The full model's alignment, from every signal, as mposd's drop models use it: both
+        // give the same J for the same mask.
+        options.alignment = estimate_alignment(trace);
+      }
     }
   } catch (const FileError& e) {
     std::cerr << "mpos solve: " << e.what() << "\n";

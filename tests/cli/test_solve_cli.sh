@@ -139,12 +139,33 @@ t_unwritable() {
   run 1 "$mpos" solve --trace "$xyz" --out "$tmp/no/such/dir/model.json" && err_has "cannot write"
 }
 t_bad_option() { run 2 "$mpos" solve --trace "$xyz" --min-r2 1.5; }
+# The example has 6 ms of delay and 0.15 mm of backlash: found and removed by default, not with
+# --no-align; the plain solve fits worse (total R^2, the number after "=").
+total_r2() { awk '/^  R\^2 = /{print $NF}' "$tmp/out"; }
+t_align() {
+  run 0 "$mpos" solve --trace "$xyz" && out_has "alignment: sensor delay" && out_has "; applied" &&
+    local aligned=$(total_r2) && run 0 "$mpos" solve --trace "$xyz" --no-align &&
+    out_has "alignment: off" && awk -v a="$aligned" -v p="$(total_r2)" 'BEGIN{exit !(a > p)}' ||
+    { echo "  total R^2 aligned ${aligned:-?} not above plain $(total_r2)"; return 1; }
+}
+t_align_json() {
+  run 0 "$mpos" solve --trace "$xyz" --json && grep -q '"applied": true' "$tmp/out" &&
+    run 0 "$mpos" solve --trace "$xyz" --json --no-align && ! grep -q '"alignment"' "$tmp/out" &&
+    grep -q '"align": false' "$tmp/out"
+}
+t_align_bad_times() {
+  # Two rows with the same time: the alignment cannot interpolate, the plain solve does not care.
+  local row=$(($(grep -n '^t,' "$xyz" | cut -d: -f1) + 3))
+  sed "${row}s/^[^,]*,/0.012,/" "$xyz" >"$tmp/times.csv"
+  run 2 "$mpos" solve --trace "$tmp/times.csv" && err_has "sample times must increase strictly" &&
+    run 0 "$mpos" solve --trace "$tmp/times.csv" --no-align
+}
 t_help() { run 0 "$mpos" solve --help && out_has "Exit codes" && out_has "--drop"; }
 
 for t in t_xyz t_xyzb t_strict t_drop t_dof t_out t_json t_malformed t_truncated t_cut_warns \
   t_cut_in_field_warns t_cut_json_warns_once t_end_line_disagrees t_bom t_nul t_out_is_trace \
   t_unknown_dof t_unknown_signal t_drop_all t_missing_file t_no_solution t_unwritable \
-  t_bad_option t_help; do
+  t_bad_option t_help t_align t_align_json t_align_bad_times; do
   check "$t" "$t"
 done
 echo "$passed passed, $failed failed"
