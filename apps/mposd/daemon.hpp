@@ -69,6 +69,12 @@ class Daemon {
   nlohmann::json offered_weights(const std::string& signal) const;
   std::string start_reteach(const std::string& signal);
   void finish_reteach();
+  // The model's trace with an added signal's column predicted (poses corrected as the model's
+  // solve corrected them).
+  Trace predicted_trace(const AddedSignalEstimate& e) const;
+  // Writes `trace` and the model solved from it as the active model was solved, beside the
+  // training's files ("trace-<time>-<suffix>.csv", "model-…json").
+  TrainingOutcome write_model_change(Trace trace, const std::string& suffix);
   // Activates a model made without a training, if its solve is acceptable (else throws).
   void adopt_model_change(TrainingOutcome& out, const std::string& what);
   // Two or more signals invalid at once: solve J without them from the trace and swap it in.

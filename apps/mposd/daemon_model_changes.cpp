@@ -80,16 +80,33 @@ std::string Daemon::model_request(const std::string& request) {
   return action == "accept" ? accept_added_signal(signal) : start_reteach(signal);
 }
 
+Trace Daemon::predicted_trace(const AddedSignalEstimate& e) const {
+  const TraceAlignment* alignment =
+      model_->align && model_->alignment ? &*model_->alignment : nullptr;
+  return with_predicted_signal(*trace_, e, seed_of(e.name), alignment);
+}
+
+TrainingOutcome Daemon::write_model_change(Trace trace, const std::string& suffix) {
+  TrainingOutcome out;
+  out.trace = std::move(trace);
+  const std::filesystem::path dir(cfg_.training.directory);
+  std::filesystem::create_directories(dir);
+  const std::string stamp = file_stamp(utc_timestamp());
+  out.trace_path = (dir / ("trace-" + stamp + "-" + suffix + ".csv")).string();
+  out.model_path = (dir / ("model-" + stamp + "-" + suffix + ".json")).string();
+  write_trace(out.trace_path, out.trace);
+  out.response = model_->response;  // the robot did not change
+  solve_and_write_model(out, solve_options_of(*model_), cfg_.training.min_r2);
+  return out;
+}
+
 nlohmann::json Daemon::offered_weights(const std::string& signal) const {
   const AddedSignalEstimate e = control_trace_.estimate(signal, added_criteria_);
   if (!std::isfinite(e.motion_condition)) {
     return nullptr;  // nothing to solve with yet
   }
   try {
-    SolveOptions options;
-    options.min_r2 = model_->min_r2;
-    options.rank_tolerance = model_->rank_tolerance;
-    const Solution s = solve(with_predicted_signal(*trace_, e, seed_of(signal)), options);
+    const Solution s = solve(predicted_trace(e), solve_options_of(*model_));
     nlohmann::json weights = nlohmann::json::object();
     const auto row = static_cast<Eigen::Index>(s.signals.size() - 1);
     for (std::size_t j = 0; j < s.dofs.size(); ++j) {
@@ -117,19 +134,7 @@ std::string Daemon::accept_added_signal(const std::string& signal) {
     if (!e.determined) {
       return "error: " + signal + " is not determined yet: " + e.verdict;
     }
-    TrainingOutcome out;
-    out.trace = with_predicted_signal(*trace_, e, seed_of(signal));
-    const std::filesystem::path dir(cfg_.training.directory);
-    std::filesystem::create_directories(dir);
-    const std::string stamp = file_stamp(utc_timestamp());
-    out.trace_path = (dir / ("trace-" + stamp + "-with-" + signal + ".csv")).string();
-    out.model_path = (dir / ("model-" + stamp + "-with-" + signal + ".json")).string();
-    write_trace(out.trace_path, out.trace);
-    out.response = model_->response;
-    SolveOptions options;
-    options.min_r2 = model_->min_r2;
-    options.rank_tolerance = model_->rank_tolerance;
-    solve_and_write_model(out, options, cfg_.training.min_r2);
+    TrainingOutcome out = write_model_change(predicted_trace(e), "with-" + signal);
     const auto row = static_cast<Eigen::Index>(out.solution.signals.size() - 1);
     std::ostringstream weights;
     for (Eigen::Index j = 0; j < out.solution.jacobian.cols(); ++j) {
@@ -170,9 +175,7 @@ std::string Daemon::start_reteach(const std::string& signal) {
   }
   r.jacobian_without = without.jacobian;
   try {
-    SolveOptions options;
-    options.min_r2 = model_->min_r2;
-    options.rank_tolerance = model_->rank_tolerance;
+    SolveOptions options = solve_options_of(*model_);
     options.signal_columns = signal_columns(*trace_, model_->signals);
     options.dof_columns = dof_columns(*trace_, model_->dofs);
     r.sensitivity = solve(*trace_, options).signal_figures.at(r.model_index).sensitivity;
@@ -191,19 +194,9 @@ void Daemon::finish_reteach() {
   Reteach r = *control_trace_.reteach();
   try {
     r.new_nominal = r.sum_nominal / static_cast<double>(r.rows);
-    TrainingOutcome out;
-    out.trace = with_shifted_signal(*trace_, r.signal, r.new_nominal - r.old_nominal);
-    const std::filesystem::path dir(cfg_.training.directory);
-    std::filesystem::create_directories(dir);
-    const std::string stamp = file_stamp(utc_timestamp());
-    out.trace_path = (dir / ("trace-" + stamp + "-reteach-" + r.signal + ".csv")).string();
-    out.model_path = (dir / ("model-" + stamp + "-reteach-" + r.signal + ".json")).string();
-    write_trace(out.trace_path, out.trace);
-    out.response = model_->response;
-    SolveOptions options;
-    options.min_r2 = model_->min_r2;
-    options.rank_tolerance = model_->rank_tolerance;
-    solve_and_write_model(out, options, cfg_.training.min_r2);
+    TrainingOutcome out =
+        write_model_change(with_shifted_signal(*trace_, r.signal, r.new_nominal - r.old_nominal),
+                           "reteach-" + r.signal);
     adopt_model_change(out, "re-taught " + r.signal);
     r.state = "done";
     std::cerr << "mposd: re-taught " << r.signal << ": nominal " << r.old_nominal << " → "

@@ -38,9 +38,7 @@ nlohmann::json variant_json(const ModelVariantSolution& v) {
 }
 
 std::vector<ModelVariantSolution> solve_single_drops(const Trace& trace, const Model& model) {
-  SolveOptions options;
-  options.min_r2 = model.min_r2;
-  options.rank_tolerance = model.rank_tolerance;
+  const SolveOptions options = solve_options_of(model);
   std::vector<ModelVariantSolution> out;
   for (const std::string& name : model.signals) {
     out.push_back(solve_variant(trace, model.signals, model.dofs, {name}, options));
@@ -233,10 +231,7 @@ void Daemon::poll_signal_mask() {
   }
   ModelVariantSolution v;
   if (trace_) {
-    SolveOptions options;
-    options.min_r2 = model_->min_r2;
-    options.rank_tolerance = model_->rank_tolerance;
-    v = solve_variant(*trace_, model_->signals, model_->dofs, dropped, options);
+    v = solve_variant(*trace_, model_->signals, model_->dofs, dropped, solve_options_of(*model_));
   } else {
     v.dropped = dropped;
     v.blind_dof = model_->dofs.front();

@@ -132,9 +132,11 @@ void solve_and_write_model(TrainingOutcome& out, const SolveOptions& options, do
   out.solution = solve(out.trace, options);
   out.report = format_report(out.solution, out.trace_path);
   out.without.clear();
+  SolveOptions variants = options;
+  variants.alignment = out.solution.alignment;  // the variants correct the trace as it did
   for (const std::string& name : out.solution.signals) {
     out.without.push_back(
-        solve_variant(out.trace, out.solution.signals, out.solution.dofs, {name}, options));
+        solve_variant(out.trace, out.solution.signals, out.solution.dofs, {name}, variants));
   }
   out.acceptable = out.solution.all_observable();
   out.verdict.clear();

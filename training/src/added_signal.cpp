@@ -200,7 +200,7 @@ AddedSignalEstimate AddedSignalLearner::estimate(const AddedSignalCriteria& crit
 }
 
 Trace with_predicted_signal(const Trace& trace, const AddedSignalEstimate& estimate,
-                            std::uint64_t seed) {
+                            std::uint64_t seed, const TraceAlignment* alignment) {
   if (std::find(trace.signals.begin(), trace.signals.end(), estimate.name) != trace.signals.end()) {
     throw std::invalid_argument("the trace already has signal '" + estimate.name + "'");
   }
@@ -211,6 +211,9 @@ Trace with_predicted_signal(const Trace& trace, const AddedSignalEstimate& estim
   for (const Dof d : estimate.dofs) {
     columns.push_back(column_of(trace, d));
   }
+  // The poses the solve will pair the signals with.
+  const Eigen::MatrixXd poses =
+      alignment != nullptr && alignment->applied ? align_trace(trace, *alignment).r : trace.r;
   Trace out = trace;
   const Eigen::Index k = trace.s.rows();
   const Eigen::Index n = trace.s.cols();
@@ -220,7 +223,7 @@ Trace with_predicted_signal(const Trace& trace, const AddedSignalEstimate& estim
     for (std::size_t j = 0; j < columns.size(); ++j) {
       const auto c = static_cast<Eigen::Index>(columns[j]);
       value +=
-          estimate.sensitivity[static_cast<Eigen::Index>(j)] * (trace.r(i, c) - trace.nominal_r[c]);
+          estimate.sensitivity[static_cast<Eigen::Index>(j)] * (poses(i, c) - trace.nominal_r[c]);
     }
     out.s(i, n) = value;
   }

@@ -108,7 +108,70 @@ class ModelReader {
   const std::string& source_;
 };
 
+json alignment_json(const TraceAlignment& a) {
+  json out = {{"applied", a.applied},
+              {"delay_s", a.delay_s},
+              {"delay_cycles", a.delay_cycles},
+              {"cycle_s", a.cycle_s},
+              {"dof", dof_names(a.dofs)},
+              {"backlash", to_array(a.backlash)},
+              {"mean_square_before", a.mean_square_before},
+              {"mean_square_after", a.mean_square_after}};
+  if (!a.reason.empty()) {
+    out["reason"] = a.reason;
+  }
+  return out;
+}
+
+// The optional "alignment" key (absent from models solved before it existed).
+TraceAlignment parse_alignment(const json& v, const ModelReader& r) {
+  if (!v.is_object() || !v.contains("applied") || !v["applied"].is_boolean() ||
+      !v.contains("delay_s") || !v.contains("dof") || !v["dof"].is_array() ||
+      !v.contains("backlash") || !v["backlash"].is_array() ||
+      v["backlash"].size() != v["dof"].size()) {
+    r.fail("alignment",
+           "expected {\"applied\": true|false, \"delay_s\": seconds, \"dof\": "
+           "[names], \"backlash\": [one per DOF], ...}");
+  }
+  TraceAlignment a;
+  a.applied = v["applied"].get<bool>();
+  a.delay_s = r.number(v["delay_s"], "alignment.delay_s");
+  if (v.contains("cycle_s")) {
+    a.cycle_s = r.number(v["cycle_s"], "alignment.cycle_s");
+  }
+  a.delay_cycles = a.cycle_s > 0.0 ? a.delay_s / a.cycle_s : 0.0;
+  a.backlash.resize(static_cast<Eigen::Index>(v["dof"].size()));
+  for (std::size_t j = 0; j < v["dof"].size(); ++j) {
+    const json& name = v["dof"][j];
+    const auto dof = name.is_string() ? dof_from_name(name.get<std::string>()) : std::nullopt;
+    if (!dof) {
+      r.fail("alignment.dof", "unknown DOF " + name.dump());
+    }
+    const double b = r.number(v["backlash"][j], "alignment.backlash");
+    if (b < 0.0) {
+      r.fail("alignment.backlash", "a backlash cannot be negative, found " + format_number(b));
+    }
+    a.backlash[static_cast<Eigen::Index>(j)] = b;
+    a.dofs.push_back(*dof);
+  }
+  if (v.contains("reason") && v["reason"].is_string()) {
+    a.reason = v["reason"].get<std::string>();
+  }
+  return a;
+}
+
 }  // namespace
+
+SolveOptions solve_options_of(const Model& model) {
+  SolveOptions o;
+  o.min_r2 = model.min_r2;
+  o.rank_tolerance = model.rank_tolerance;
+  o.align = model.align;
+  if (model.align) {
+    o.alignment = model.alignment;
+  }
+  return o;
+}
 
 std::string format_model(const Solution& s, const ModelProvenance& p) {
   json doc;
@@ -133,7 +196,12 @@ std::string format_model(const Solution& s, const ModelProvenance& p) {
   doc["source_trace"] = p.source_trace;
   doc["source_trace_fnv1a64"] = p.trace_digest;
   doc["created"] = p.created;
-  doc["options"] = {{"min_r2", p.options.min_r2}, {"rank_tolerance", p.options.rank_tolerance}};
+  doc["options"] = {{"min_r2", p.options.min_r2},
+                    {"rank_tolerance", p.options.rank_tolerance},
+                    {"align", p.options.align}};
+  if (s.alignment) {
+    doc["alignment"] = alignment_json(*s.alignment);
+  }
   if (p.response) {
     doc["response"] = {{"delay_cycles", p.response->delay_cycles},
                        {"lag_s", p.response->lag_s},
@@ -253,6 +321,15 @@ Model parse_model(std::string_view text, const std::string& source) {
     if (o.contains("rank_tolerance")) {
       model.rank_tolerance = r.number(o["rank_tolerance"], "options.rank_tolerance");
     }
+    if (o.contains("align")) {
+      if (!o["align"].is_boolean()) {
+        r.fail("options.align", "expected true or false, found " + o["align"].dump());
+      }
+      model.align = o["align"].get<bool>();
+    }
+  }
+  if (doc.contains("alignment")) {
+    model.alignment = parse_alignment(doc["alignment"], r);
   }
   if (doc.contains("response")) {
     const json& resp = doc["response"];

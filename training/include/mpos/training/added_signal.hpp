@@ -19,6 +19,7 @@
 
 #include "mpos/hal/dof.hpp"
 #include "mpos/training/trace.hpp"
+#include "mpos/training/trace_alignment.hpp"
 
 namespace mpos {
 
@@ -99,8 +100,10 @@ class AddedSignalLearner {
 // with the signal rather than one noisy draw of it. The metadata says which column is predicted
 // and from how many control-trace samples. Throws std::invalid_argument when the trace lacks one
 // of the estimate's DOFs or already has the signal.
+// With `alignment` (the model's, applied), the column follows the poses as the solve corrects
+// them (trace_alignment.hpp), so the predicted signal shows no delay or play of its own.
 Trace with_predicted_signal(const Trace& trace, const AddedSignalEstimate& estimate,
-                            std::uint64_t seed);
+                            std::uint64_t seed, const TraceAlignment* alignment = nullptr);
 
 // A replaced sensor of the same kind keeps its row of J; only its zero differs. Its new nominal
 // value from readings taken wherever the tool stands near a part: the mean reading less what the
