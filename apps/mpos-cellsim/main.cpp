@@ -323,6 +323,7 @@ int run(int argc, char** argv) {
   double repeatability_mm = cfg.cell.robot.repeatability_mm;
   double repeatability_deg = cfg.cell.robot.repeatability_deg;
   std::uint64_t seed = 1;
+  std::string cell_name = "fig4";
   cfg.request_tag = "In.i1";
   cfg.status_tag = "DiO";
   cfg.done_tag = "Out.o1";
@@ -436,6 +437,11 @@ int run(int argc, char** argv) {
   limit("--limit-offset-deg", cfg.limits.offset_deg, "The same for A/B/C, deg (0: none)");
   app.add_option("--seed", seed, "Seed of the mechanics, repeatability and sensor noise")
       ->capture_default_str();
+  app.add_option("--cell", cell_name,
+                 "The sensors: fig4 (the paper's, linear), saturating (s3 saturates above "
+                 "X = +2.5 mm) or edge (s1's beam runs off the box's edge at X = +2.5 mm)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"fig4", "saturating", "edge"}));
 
   std::string ctl_path;
   std::vector<std::string> ctl_words;
@@ -477,6 +483,7 @@ int run(int argc, char** argv) {
   }
   cfg.csv = !csv_path.empty();
   cfg.cell.seed = seed;
+  cfg.cell.geometry = mpos::sim::CellGeometry::by_name(cell_name);
   cfg.net_seed = seed;
   cfg.cell.robot.delay_cycles = delay_cycles;
   cfg.cell.robot.lag_s = lag_ms / 1000.0;

@@ -13,6 +13,7 @@ int run(int argc, char** argv) {
   CLI::App app{"mpos-tracegen: a training trace from the simulated Fig. 4 cell"};
   std::string out;
   std::string dofs = "X,Y,Z";
+  std::string cell_name = "fig4";
   double range_mm = 5.0;
   double range_deg = 0.5;
   mpos::sim::TraceSimConfig config;
@@ -35,6 +36,11 @@ int run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--seed", config.seed, "Seed of the simulated noise")->capture_default_str();
+  app.add_option("--cell", cell_name,
+                 "The cell: fig4 (the paper's, linear), saturating (s3's output saturates above "
+                 "X = +2.5 mm) or edge (s1's beam runs off the box's edge at X = +2.5 mm)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"fig4", "saturating", "edge"}));
   CLI11_PARSE(app, argc, argv);
   config.mechanics.backlash[1] = config.mechanics.backlash[0];
   config.mechanics.backlash[2] = config.mechanics.backlash[0];
@@ -56,8 +62,9 @@ int run(int argc, char** argv) {
       }
       start = comma + 1;
     }
-    const mpos::Trace trace =
-        mpos::sim::simulate_training_trace(mpos::sim::CellGeometry::paper_fig4(), config);
+    mpos::Trace trace =
+        mpos::sim::simulate_training_trace(mpos::sim::CellGeometry::by_name(cell_name), config);
+    trace.metadata.emplace_back("cell", cell_name);
     mpos::write_trace(out, trace);
     std::cout << "mpos-tracegen: wrote " << trace.samples() << " samples of " << dofs << " to "
               << out << "\n";

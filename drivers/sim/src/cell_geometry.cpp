@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace mpos::sim {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Tool-frame x of s1 in edge_sensor(): puts the +Y face's +X edge at X = +2.5 mm from nominal
+// (found by a scan of the geometry; test_cell_geometry checks it).
+constexpr double kEdgeSensorX = 42.612;
 }  // namespace
 
 double ray_box_distance(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
@@ -40,6 +45,17 @@ double ray_box_distance(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
   return t_near;
 }
 
+double DistanceSensor::output(double distance) const {
+  if (!(distance > saturation_start)) {
+    return distance;
+  }
+  if (saturation_width <= 0.0) {
+    return saturation_start;
+  }
+  return saturation_start +
+         saturation_width * -std::expm1(-(distance - saturation_start) / saturation_width);
+}
+
 Eigen::VectorXd CellGeometry::ideal_readings(const PoseVector& tool_pose) const {
   const Eigen::Isometry3d base_from_tool = pose_transform(tool_pose);
   const Eigen::Isometry3d box_from_base = pose_transform(box.pose).inverse();
@@ -51,7 +67,8 @@ Eigen::VectorXd CellGeometry::ideal_readings(const PoseVector& tool_pose) const 
     const Eigen::Vector3d d = box_from_tool.linear() * s.direction.normalized();
     const double dist = ray_box_distance(o, d, box.size);
     out[static_cast<Eigen::Index>(i)] =
-        (std::isfinite(dist) && dist >= s.min_distance && dist <= s.max_distance) ? dist : kNaN;
+        (std::isfinite(dist) && dist >= s.min_distance && dist <= s.max_distance) ? s.output(dist)
+                                                                                  : kNaN;
   }
   return out;
 }
@@ -82,6 +99,43 @@ CellGeometry CellGeometry::paper_fig4() {
       sensor("s4", {-150.0, 120.0, -40.0}, -Eigen::Vector3d::UnitY(), 0.008),
   };
   return cell;
+}
+
+CellGeometry CellGeometry::saturating_sensor() {
+  CellGeometry cell = paper_fig4();
+  // s3 reads +1 mm per mm of X; its output stage bends from 2.5 mm above its nominal
+  // distance (X = +2.5 mm) towards a ceiling 1 mm higher still.
+  const double nominal = cell.ideal_readings(cell.nominal_tool_pose)[2];
+  DistanceSensor& s3 = cell.sensors[2];
+  s3.saturation_start = nominal + 2.5;
+  s3.saturation_width = 1.0;
+  return cell;
+}
+
+CellGeometry CellGeometry::edge_sensor() {
+  CellGeometry cell = paper_fig4();
+  // s1's beam tilted towards −X by 14° (more than the box is turned, so it leans into the +X
+  // face) and moved along the tool's X until it meets the +X edge of the +Y face at X = +2.5 mm:
+  // from there on it enters through the +X face, about 7 mm deeper per mm of X. Its response
+  // to Y, Z and to X below the edge is the paper cell's.
+  DistanceSensor& s1 = cell.sensors[0];
+  s1.direction = Eigen::Vector3d(-0.25, -1.0, 0.0).normalized();
+  s1.origin.x() = kEdgeSensorX;
+  return cell;
+}
+
+CellGeometry CellGeometry::by_name(std::string_view name) {
+  if (name == "fig4") {
+    return paper_fig4();
+  }
+  if (name == "saturating") {
+    return saturating_sensor();
+  }
+  if (name == "edge") {
+    return edge_sensor();
+  }
+  throw std::invalid_argument("unknown cell '" + std::string(name) +
+                              "' (expected fig4, saturating or edge)");
 }
 
 }  // namespace mpos::sim

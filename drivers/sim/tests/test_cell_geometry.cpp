@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "mpos/sim/cell_geometry.hpp"
 
@@ -78,6 +80,73 @@ TEST(PaperCell, OutOfRangeReadsNaN) {
   const Eigen::VectorXd s = cell.ideal_readings(far);
   EXPECT_TRUE(std::isnan(s[0]));
   EXPECT_TRUE(std::isnan(s[3]));
+}
+
+TEST(DistanceSensorOutput, IsTheDistanceUpToTheSaturationThenBendsBelowItsCeiling) {
+  DistanceSensor s;
+  EXPECT_DOUBLE_EQ(s.output(123.4), 123.4);  // ideal by default
+  s.saturation_start = 50.0;
+  s.saturation_width = 2.0;
+  EXPECT_DOUBLE_EQ(s.output(49.0), 49.0);
+  EXPECT_DOUBLE_EQ(s.output(50.0), 50.0);
+  EXPECT_NEAR(s.output(50.1), 50.1 - 0.01 / 4.0, 1e-4);  // about u²/(2·width) below
+  EXPECT_LT(s.output(80.0), 52.0);
+  EXPECT_GT(s.output(80.0), s.output(60.0));
+  s.saturation_width = 0.0;  // a hard clip
+  EXPECT_DOUBLE_EQ(s.output(55.0), 50.0);
+}
+
+PoseVector moved_along_x(const CellGeometry& cell, double by) {
+  PoseVector p = cell.nominal_tool_pose;
+  p[0] += by;
+  return p;
+}
+
+TEST(NonLinearCells, SaturatingS3BendsAboveXPlus2point5AndMatchesFig4Below) {
+  const CellGeometry fig4 = CellGeometry::paper_fig4();
+  const CellGeometry cell = CellGeometry::saturating_sensor();
+  for (double x = -5.0; x <= 2.45; x += 0.5) {
+    EXPECT_EQ(cell.ideal_readings(moved_along_x(cell, x)),
+              fig4.ideal_readings(moved_along_x(fig4, x)))
+        << x;
+  }
+  const double at_knee = cell.ideal_readings(moved_along_x(cell, 2.5))[2];
+  const double beyond = cell.ideal_readings(moved_along_x(cell, 5.0))[2];
+  EXPECT_NEAR(at_knee, fig4.ideal_readings(moved_along_x(fig4, 2.5))[2], 1e-9);
+  EXPECT_LT(beyond - at_knee, 1.0);  // a linear s3 would have grown by 2.5 mm
+  EXPECT_GT(beyond - at_knee, 0.8);
+}
+
+TEST(NonLinearCells, EdgeS1KinksAtXPlus2point5) {
+  const CellGeometry cell = CellGeometry::edge_sensor();
+  const auto slope = [&](double x) {
+    return (cell.ideal_readings(moved_along_x(cell, x + 0.01))[0] -
+            cell.ideal_readings(moved_along_x(cell, x))[0]) /
+           0.01;
+  };
+  EXPECT_NEAR(slope(-4.0), 0.1, 0.02);
+  EXPECT_NEAR(slope(2.45), 0.1, 0.02);
+  EXPECT_GT(slope(2.56), 5.0);
+  EXPECT_GT(slope(4.5), 5.0);
+  // Y, Z and the other sensors are the paper cell's.
+  const CellGeometry fig4 = CellGeometry::paper_fig4();
+  EXPECT_EQ(cell.ideal_readings(cell.nominal_tool_pose).tail(3),
+            fig4.ideal_readings(fig4.nominal_tool_pose).tail(3));
+}
+
+TEST(NonLinearCells, AreChosenByName) {
+  EXPECT_EQ(CellGeometry::by_name("fig4").sensors[2].saturation_start,
+            CellGeometry::paper_fig4().sensors[2].saturation_start);
+  EXPECT_TRUE(std::isfinite(CellGeometry::by_name("saturating").sensors[2].saturation_start));
+  EXPECT_EQ(CellGeometry::by_name("edge").sensors[0].origin,
+            CellGeometry::edge_sensor().sensors[0].origin);
+  try {
+    CellGeometry::by_name("fig5");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'fig5'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("saturating"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

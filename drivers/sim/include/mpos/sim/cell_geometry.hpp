@@ -16,7 +16,9 @@
 // Y axis, so a rotation about Y (B) hardly changes them, as in eq. 17.
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mpos/hal/pose.hpp"
@@ -36,6 +38,16 @@ struct DistanceSensor {
   double max_distance = 200.0;
   double noise_sigma = 0.0;  // standard deviation of the reading, mm
   int decimals = 4;          // the reading is rounded to this many decimals of a mm
+  // An analog output stage that saturates before the measuring range ends, as real sensors'
+  // do: above `saturation_start` (mm of true distance) the reading bends smoothly towards
+  // saturation_start + saturation_width and never reaches it (width 0: it clips at the start).
+  // The slope is continuous at the start and the bend is about u²/(2·width) after u mm, so a
+  // linear fit sees nothing at first. Infinity (the default): an ideal, linear sensor.
+  double saturation_start = std::numeric_limits<double>::infinity();
+  double saturation_width = 0.0;
+
+  // The reading for a true distance inside the measuring range (before noise).
+  double output(double distance) const;
 };
 
 struct CellGeometry {
@@ -45,6 +57,20 @@ struct CellGeometry {
 
   // The cell of the paper's Fig. 4 (see the file comment). Deterministic.
   static CellGeometry paper_fig4();
+
+  // Fig. 4 with two non-linearities real cells show, each on one side of one DOF inside a
+  // ±5 mm training (see the .cpp for where):
+  //   saturating_sensor(): s3 (sees X) saturates 2.5 mm above its nominal distance, so its
+  //     response to +X bends from X = +2.5 mm on;
+  //   edge_sensor(): s1's beam (tilted) runs off the +X edge of the box's +Y face at
+  //     X = +2.5 mm and meets the +X face from there on: its response to X kinks from 0.1 to
+  //     about 7 mm/mm.
+  static CellGeometry saturating_sensor();
+  static CellGeometry edge_sensor();
+
+  // "fig4", "saturating" or "edge" (the apps' --cell option); throws std::invalid_argument
+  // naming the choices for anything else.
+  static CellGeometry by_name(std::string_view name);
 
   // The noise-free distance each sensor measures with the tool at `tool_pose`; NaN where the
   // beam misses the box or the distance is outside the sensor's range.
