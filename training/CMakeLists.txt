@@ -7,6 +7,9 @@ add_library(mpos_training
   src/file_error.cpp
   src/model_file.cpp
   src/number_text.cpp
+  src/linear_range.cpp
+  src/linear_range_check.cpp
+  src/linear_range_json.cpp
   src/observability.cpp
   src/report.cpp
   src/response_fit.cpp

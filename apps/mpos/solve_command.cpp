@@ -36,6 +36,9 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
                   "Write the model here (JSON, written atomically; not over the trace)");
   cmd->add_flag("--json", args.json, "Print the model as JSON instead of the table");
   cmd->add_flag("--strict", args.strict, "Exit 3 when any DOF is poorly observable");
+  cmd->add_flag("--all-samples", args.all_samples,
+                "Solve on every valid sample, also those beyond a signal's detected linear range "
+                "(by default they are left out, paper 5.2; this is for comparison)");
   cmd->add_option("--min-r2", args.min_r2,
                   "A DOF whose R^2 is below this is named poorly observable")
       ->capture_default_str()
@@ -53,6 +56,7 @@ int run_solve(const SolveArgs& args) {
   SolveOptions options;
   options.min_r2 = args.min_r2;
   options.rank_tolerance = args.rank_tolerance;
+  options.linear_range_only = !args.all_samples;
   if (!args.out.empty() && same_file(args.out, args.trace)) {
     std::cerr << "mpos solve: --out " << args.out << " is the trace being read (--trace "
               << args.trace << "): the model would replace it; write the model to another file\n";

@@ -13,6 +13,7 @@ struct SolveArgs {
   std::string out;
   bool json = false;
   bool strict = false;
+  bool all_samples = false;  // --all-samples: keep the samples beyond a linear range
   double min_r2 = 0.9;
   double rank_tolerance = 0.1;
 };

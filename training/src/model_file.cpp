@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "linear_range_json.hpp"
 #include "mpos/training/atomic_file.hpp"
 #include "mpos/training/file_error.hpp"
 #include "mpos/training/number_text.hpp"
@@ -133,7 +134,9 @@ std::string format_model(const Solution& s, const ModelProvenance& p) {
   doc["source_trace"] = p.source_trace;
   doc["source_trace_fnv1a64"] = p.trace_digest;
   doc["created"] = p.created;
-  doc["options"] = {{"min_r2", p.options.min_r2}, {"rank_tolerance", p.options.rank_tolerance}};
+  doc["options"] = {{"min_r2", p.options.min_r2},
+                    {"rank_tolerance", p.options.rank_tolerance},
+                    {"linear_range_only", p.options.linear_range_only}};
   if (p.response) {
     doc["response"] = {{"delay_cycles", p.response->delay_cycles},
                        {"lag_s", p.response->lag_s},
@@ -163,6 +166,9 @@ std::string format_model(const Solution& s, const ModelProvenance& p) {
                        {"invalid_samples", f.invalid_samples}});
   }
   doc["signal_figures"] = figures;
+  if (!s.linear_ranges.empty()) {
+    doc["signal_linear_ranges"] = detail::linear_ranges_json(signal_linear_ranges(s.linear_ranges));
+  }
   doc["warnings"] = s.warnings;
   return doc.dump(2) + "\n";
 }
@@ -271,6 +277,10 @@ Model parse_model(std::string_view text, const std::string& source) {
     rr.rms_error =
         resp.contains("rms_error") ? r.number(resp["rms_error"], "response.rms_error") : 0.0;
     model.response = rr;
+  }
+  if (doc.contains("signal_linear_ranges")) {
+    model.signal_linear_ranges =
+        detail::parse_linear_ranges(doc["signal_linear_ranges"], model.signals, source);
   }
   return model;
 }

@@ -39,7 +39,11 @@ std::string format_report(const Solution& s, const std::string& source) {
 
   std::string out = "mpos solve: " + source + "\n";
   out += "  samples: " + std::to_string(s.samples_used) + " used, " +
-         std::to_string(s.samples_excluded) + " excluded (invalid signal values)\n";
+         std::to_string(s.samples_excluded) + " excluded (invalid signal values)" +
+         (s.samples_nonlinear > 0
+              ? ", " + std::to_string(s.samples_nonlinear) + " beyond a linear range"
+              : std::string()) +
+         "\n";
   out += "  DOFs: " + join(dof_list) + "    signals: " + join(s.signals) + "\n\n";
 
   out += "Jacobian J (row i: signal i, column j: DOF j; dr = J^T * ds), paper eq. (10)\n";
@@ -80,6 +84,8 @@ std::string format_report(const Solution& s, const std::string& source) {
     }
     out += pad_left(std::to_string(f.invalid_samples), kCol) + "\n";
   }
+
+  out += format_linear_ranges(s.linear_ranges);
 
   out += "\nSVD of dS: singular values";
   for (Eigen::Index i = 0; i < s.singular_values.size(); ++i) {

@@ -60,6 +60,14 @@ Solution solve(const Trace& trace, const SolveOptions& options) {
     }
   }
 
+  const std::size_t excluded = static_cast<std::size_t>(k) - rows.size();
+  std::vector<LinearRange> linear;
+  std::size_t nonlinear = 0;
+  if (options.linear_range_only) {
+    linear = detect_linear_ranges(trace, options.linear_range, dof_cols, sig_cols);
+    nonlinear = remove_nonlinear_rows(trace, dof_cols, linear, rows);
+  }
+
   std::vector<Dof> dofs;
   Eigen::VectorXd nominal_r(m);
   for (Eigen::Index j = 0; j < m; ++j) {
@@ -95,7 +103,6 @@ Solution solve(const Trace& trace, const SolveOptions& options) {
     }
   }
 
-  const std::size_t excluded = static_cast<std::size_t>(k - used);
   if (used == 0) {
     throw NoSolution("no usable samples: every one of the " + std::to_string(k) +
                      " rows has an invalid value in a used signal");
@@ -104,6 +111,13 @@ Solution solve(const Trace& trace, const SolveOptions& options) {
   solution.nominal_r = nominal_r;
   solution.nominal_s = nominal_s;
   solution.samples_excluded = excluded;
+  solution.samples_nonlinear = nonlinear;
+  solution.linear_ranges = std::move(linear);
+  if (nonlinear > 0) {
+    solution.warnings.insert(
+        solution.warnings.begin(),
+        nonlinear_rows_warning(solution.linear_ranges, nonlinear, static_cast<std::size_t>(k)));
+  }
   for (std::size_t i = 0; i < signals.size(); ++i) {
     solution.signal_figures[i].invalid_samples = invalid[i];
   }

@@ -5,7 +5,10 @@
 // m numbers: row i is signal i, column j is DOF j, as eq. 10), r2 (m), r2_total,
 // singular_values, samples_used, samples_excluded, source_trace, created. Also written:
 // condition_number (null when ΔS is singular), rank, poorly_observable, signal_figures,
-// warnings and the solve options.
+// warnings and the solve options. Optional (absent from older files, which still load):
+// signal_linear_ranges, per signal the values over which training saw it linear
+// ({"signal", "min", "max", "min_cut", "max_cut"}; null for an unbounded end), written when the
+// solve detected linear ranges (SolveOptions::linear_range_only).
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -46,6 +49,8 @@ struct Model {
   double min_r2 = 0.9;       // the options the model was solved with
   double rank_tolerance = 0.1;
   std::optional<RobotResponse> response;
+  // From the optional key; empty for a model solved without linear ranges or an older file.
+  std::vector<SignalLinearRange> signal_linear_ranges;
 };
 
 std::string format_model(const Solution& solution, const ModelProvenance& provenance);

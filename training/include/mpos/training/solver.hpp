@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mpos/hal/dof.hpp"
+#include "mpos/training/linear_range.hpp"
 #include "mpos/training/trace.hpp"
 
 namespace mpos {
@@ -28,6 +29,12 @@ struct SolveOptions {
   // them is what makes a J wild. The default is far below what real, noisy signals reach, so it
   // only removes exact or near-exact linear dependencies.
   double rank_tolerance = 0.1;
+  // Paper 5.2: detect each signal's linear range on each DOF's sweep first and leave out the
+  // rows beyond it (linear_range.hpp). Whole rows: J maps all signals at once, so a row whose
+  // one signal is bent would bias the fit of every DOF it touches; the solver has no way to use
+  // a row's other signals alone.
+  bool linear_range_only = true;
+  LinearRangeOptions linear_range;
 };
 
 struct SignalFigures {
@@ -63,7 +70,10 @@ struct Solution {
   double condition_number = 0.0;    // σmax/σmin of ΔS (inf when σmin is 0)
   std::size_t rank = 0;             // directions of signal space used (≤ n)
   std::size_t samples_used = 0;
-  std::size_t samples_excluded = 0;  // rows with an invalid value in a used signal
+  std::size_t samples_excluded = 0;   // rows with an invalid value in a used signal
+  std::size_t samples_nonlinear = 0;  // valid rows left out beyond a linear range
+  // Per DOF and signal, DOF-major (empty when SolveOptions::linear_range_only is off).
+  std::vector<LinearRange> linear_ranges;
   std::vector<SignalFigures> signal_figures;
   std::vector<DofFigures> dof_figures;
   std::vector<std::string> warnings;
