@@ -37,6 +37,8 @@ if(MPOS_BUILD_TESTS)
     tests/test_solve_reference.cpp
     tests/test_singular_values.cpp
     tests/test_tall_qr.cpp
+    tests/test_linear_range.cpp
+    tests/test_linear_range_check.cpp
     LIBS mpos_training)
   # src/ too: test_singular_values and test_tall_qr check detail:: pieces of the solve directly.
   target_include_directories(training_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support

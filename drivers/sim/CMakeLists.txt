@@ -16,5 +16,6 @@ if(MPOS_BUILD_TESTS)
     tests/test_robot_plant.cpp
     tests/test_simulated_cell.cpp
     tests/test_trace_simulator.cpp
+    tests/test_linear_range_sim.cpp
     LIBS mpos_sim)
 endif()
