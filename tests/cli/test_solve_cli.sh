@@ -140,11 +140,28 @@ t_unwritable() {
 }
 t_bad_option() { run 2 "$mpos" solve --trace "$xyz" --min-r2 1.5; }
 t_help() { run 0 "$mpos" solve --help && out_has "Exit codes" && out_has "--drop"; }
+# s3 of xyz.trace.csv clipped 2.5 mm above its nominal (75.16), as a saturating sensor reads:
+# the samples beyond X = +2.5 mm are left out unless --all-samples, and the model says where.
+t_linear_range() {
+  awk -F, 'BEGIN{OFS=","} /^#/ || /^t,/ {print; next} {if ($7 > 77.66) $7 = 77.66; print}' \
+    "$xyz" >"$tmp/clipped.csv"
+  run 0 "$mpos" solve --trace "$tmp/clipped.csv" --out "$tmp/clipped.json" &&
+    out_has "beyond a linear range" && out_has "s3:  X -4.998..+2." &&
+    out_has "s1:  X full  Y full  Z full" &&
+    grep -q '"max_cut": true' "$tmp/clipped.json" && r2_above 0.995 3 &&
+    run 0 "$mpos" solve --trace "$tmp/clipped.csv" --all-samples && ! grep -qF "Linear range" "$tmp/out" &&
+    ! r2_above 0.995 3 >/dev/null
+}
+t_linear_range_clean() {
+  # The shipped traces are linear: nothing is left out.
+  run 0 "$mpos" solve --trace "$xyz" && out_has "samples: 2750 used, 0 excluded (invalid signal values)"$'\n' &&
+    out_has "s3:  X full  Y full  Z full"
+}
 
 for t in t_xyz t_xyzb t_strict t_drop t_dof t_out t_json t_malformed t_truncated t_cut_warns \
   t_cut_in_field_warns t_cut_json_warns_once t_end_line_disagrees t_bom t_nul t_out_is_trace \
   t_unknown_dof t_unknown_signal t_drop_all t_missing_file t_no_solution t_unwritable \
-  t_bad_option t_help; do
+  t_bad_option t_help t_linear_range t_linear_range_clean; do
   check "$t" "$t"
 done
 echo "$passed passed, $failed failed"

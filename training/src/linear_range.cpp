@@ -144,7 +144,11 @@ LinearRange judge(const Eigen::Ref<const Eigen::VectorXd>& x_all,
   range.low = range.sweep_low;
   range.high = range.sweep_high;
   const double span = range.sweep_high - range.sweep_low;
-  if (xs.size() < o.min_samples || !(span > 0.0)) {
+  // The paper's sweep goes both ways from nominal. One that reaches only one side, or much less
+  // far on one (a trace cut short mid-sweep), is not judged: its start is all backlash take-up.
+  const double shorter = std::min(-range.sweep_low, range.sweep_high);
+  const double longer = std::max(-range.sweep_low, range.sweep_high);
+  if (xs.size() < o.min_samples || !(shorter >= 0.25 * longer) || !(span > 0.0)) {
     return range;
   }
 

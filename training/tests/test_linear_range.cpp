@@ -147,6 +147,11 @@ TEST(LinearRange, ASweepWithTooFewSamplesIsNotJudged) {
   EXPECT_FALSE(find(ranges, "s1", Dof::X).determined);
   EXPECT_TRUE(find(ranges, "s1", Dof::Y).determined);
   EXPECT_FALSE(find(ranges, "s1", Dof::Y).cut());
+  // A sweep cut short on one side (0 → −5 → +1): not judged either.
+  const Eigen::MatrixXd cut = dr.topRows(165);
+  EXPECT_FALSE(
+      find(detect_linear_ranges(trace_from_deltas(kXyz, cut, cut * sensitivity())), "s1", Dof::Y)
+          .determined);
   // A signal judged on no DOF has no bounds, so no check flags it.
   const Trace few = trace_from_deltas(kXyz, dr.topRows(10), (dr * sensitivity()).topRows(10));
   for (const SignalLinearRange& s : signal_linear_ranges(detect_linear_ranges(few))) {

@@ -37,8 +37,10 @@ struct LinearRangeOptions {
 struct LinearRange {
   std::string signal;
   Dof dof = Dof::X;
-  bool determined = false;  // false: too few samples or no sweep; the whole range is used
-  double sweep_low = 0.0;   // the extent of the DOF's sweep over this signal's valid samples
+  // false: too few samples, no sweep, or one that reaches only one side of nominal (or less
+  // than a quarter as far on one side as on the other); the whole range is used.
+  bool determined = false;
+  double sweep_low = 0.0;  // the extent of the DOF's sweep over this signal's valid samples
   double sweep_high = 0.0;
   double low = 0.0;  // the linear range; equals the sweep's end where nothing was cut
   double high = 0.0;
