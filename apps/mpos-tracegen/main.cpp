@@ -64,7 +64,9 @@ int run(int argc, char** argv) {
     }
     mpos::Trace trace =
         mpos::sim::simulate_training_trace(mpos::sim::CellGeometry::by_name(cell_name), config);
-    trace.metadata.emplace_back("cell", cell_name);
+    if (cell_name != "fig4") {  // the paper cell's traces stay as they were (training/examples)
+      trace.metadata.emplace_back("cell", cell_name);
+    }
     mpos::write_trace(out, trace);
     std::cout << "mpos-tracegen: wrote " << trace.samples() << " samples of " << dofs << " to "
               << out << "\n";
