@@ -10,6 +10,9 @@ add_library(mpos_training
   src/file_error.cpp
   src/model_file.cpp
   src/number_text.cpp
+  src/linear_range.cpp
+  src/linear_range_check.cpp
+  src/linear_range_json.cpp
   src/observability.cpp
   src/report.cpp
   src/response_fit.cpp
@@ -39,6 +42,8 @@ if(MPOS_BUILD_TESTS)
     tests/test_solve_reference.cpp
     tests/test_singular_values.cpp
     tests/test_tall_qr.cpp
+    tests/test_linear_range.cpp
+    tests/test_linear_range_check.cpp
     LIBS mpos_training)
   # src/ too: test_singular_values and test_tall_qr check detail:: pieces of the solve directly.
   target_include_directories(training_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support

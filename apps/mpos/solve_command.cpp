@@ -40,6 +40,9 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
   cmd->add_flag("--no-align", args.no_align,
                 "Solve the rows as recorded (the paper's plain solve), without estimating and "
                 "removing the sensor delay and the robot's backlash");
+  cmd->add_flag("--all-samples", args.all_samples,
+                "Solve on every valid sample, also those beyond a signal's detected linear range "
+                "(by default they are left out, paper 5.2; this is for comparison)");
   cmd->add_option("--min-r2", args.min_r2,
                   "A DOF whose R^2 is below this is named poorly observable")
       ->capture_default_str()
@@ -58,6 +61,7 @@ int run_solve(const SolveArgs& args) {
   options.min_r2 = args.min_r2;
   options.rank_tolerance = args.rank_tolerance;
   options.align = !args.no_align;
+  options.linear_range_only = !args.all_samples;
   if (!args.out.empty() && same_file(args.out, args.trace)) {
     std::cerr << "mpos solve: --out " << args.out << " is the trace being read (--trace "
               << args.trace << "): the model would replace it; write the model to another file\n";

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
 
 #include "column_selection.hpp"
 #include "mpos/training/number_text.hpp"
@@ -36,6 +38,14 @@ Solution solve_rows(const Trace& trace, const SolveOptions& options) {
     if (valid) {
       rows.push_back(row);
     }
+  }
+
+  const std::size_t excluded = static_cast<std::size_t>(k) - rows.size();
+  std::vector<LinearRange> linear;
+  std::size_t nonlinear = 0;
+  if (options.linear_range_only) {
+    linear = detect_linear_ranges(trace, options.linear_range, dof_cols, sig_cols);
+    nonlinear = remove_nonlinear_rows(trace, dof_cols, linear, rows);
   }
 
   std::vector<Dof> dofs;
@@ -73,7 +83,6 @@ Solution solve_rows(const Trace& trace, const SolveOptions& options) {
     }
   }
 
-  const std::size_t excluded = static_cast<std::size_t>(k - used);
   if (used == 0) {
     throw NoSolution("no usable samples: every one of the " + std::to_string(k) +
                      " rows has an invalid value in a used signal");
@@ -82,6 +91,13 @@ Solution solve_rows(const Trace& trace, const SolveOptions& options) {
   solution.nominal_r = nominal_r;
   solution.nominal_s = nominal_s;
   solution.samples_excluded = excluded;
+  solution.samples_nonlinear = nonlinear;
+  solution.linear_ranges = std::move(linear);
+  if (nonlinear > 0) {
+    solution.warnings.insert(
+        solution.warnings.begin(),
+        nonlinear_rows_warning(solution.linear_ranges, nonlinear, static_cast<std::size_t>(k)));
+  }
   for (std::size_t i = 0; i < signals.size(); ++i) {
     solution.signal_figures[i].invalid_samples = invalid[i];
   }
@@ -101,6 +117,37 @@ Solution solve_rows(const Trace& trace, const SolveOptions& options) {
   return solution;
 }
 
+// The trace as the alignment is estimated from it: with linear_range_only, the samples beyond
+// a detected linear range are marked invalid, so that a bend or a clip is not taken for delay
+// or play (a noise-free clipped signal otherwise fits a play of 0.2 mm). Their poses still drive
+// the play state.
+Trace linear_part(const Trace& trace, const SolveOptions& options) {
+  if (!options.linear_range_only) {
+    return trace;
+  }
+  const auto dof_cols = detail::resolve_columns(options.dof_columns, trace.dofs.size(), "DOF");
+  const auto sig_cols =
+      detail::resolve_columns(options.signal_columns, trace.signals.size(), "signal");
+  const std::vector<LinearRange> ranges =
+      detect_linear_ranges(trace, options.linear_range, dof_cols, sig_cols);
+  std::vector<Eigen::Index> rows(static_cast<std::size_t>(trace.samples()));
+  std::iota(rows.begin(), rows.end(), Eigen::Index{0});
+  if (remove_nonlinear_rows(trace, dof_cols, ranges, rows) == 0) {
+    return trace;
+  }
+  Trace out = trace;
+  std::vector<bool> kept(static_cast<std::size_t>(trace.samples()), false);
+  for (const Eigen::Index row : rows) {
+    kept[static_cast<std::size_t>(row)] = true;
+  }
+  for (Eigen::Index row = 0; row < out.s.rows(); ++row) {
+    if (!kept[static_cast<std::size_t>(row)]) {
+      out.s.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Solution solve(const Trace& trace, const SolveOptions& options) {
@@ -111,8 +158,9 @@ Solution solve(const Trace& trace, const SolveOptions& options) {
       detail::resolve_columns(options.signal_columns, trace.signals.size(), "signal");
   // Estimated once per trace by the caller when several solves share it (the drop-model
   // re-solves), so that all of them correct the trace the same way.
-  const TraceAlignment alignment =
-      options.alignment ? *options.alignment : estimate_alignment(trace, sig_cols);
+  const TraceAlignment alignment = options.alignment
+                                       ? *options.alignment
+                                       : estimate_alignment(linear_part(trace, options), sig_cols);
   Solution solution = alignment.applied ? solve_rows(align_trace(trace, alignment), options)
                                         : solve_rows(trace, options);
   solution.alignment = alignment;

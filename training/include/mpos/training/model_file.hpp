@@ -5,8 +5,12 @@
 // m numbers: row i is signal i, column j is DOF j, as eq. 10), r2 (m), r2_total,
 // singular_values, samples_used, samples_excluded, source_trace, created. Also written:
 // condition_number (null when ΔS is singular), rank, poorly_observable, signal_figures,
-// warnings and the solve options; optional: alignment (the estimated sensor delay and
-// backlash per DOF, and whether the solve applied them; trace_alignment.hpp) and response.
+// warnings and the solve options. Optional (absent from older files, which still load):
+// alignment (the estimated sensor delay and backlash per DOF, and whether the solve applied
+// them; trace_alignment.hpp), response, and signal_linear_ranges, per signal the values over
+// which training saw it linear ({"signal", "min", "max", "min_cut", "max_cut"}; null for an
+// unbounded end), written when the solve detected linear ranges
+// (SolveOptions::linear_range_only).
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -51,6 +55,8 @@ struct Model {
   bool align = false;
   std::optional<TraceAlignment> alignment;
   std::optional<RobotResponse> response;
+  // From the optional key; empty for a model solved without linear ranges or an older file.
+  std::vector<SignalLinearRange> signal_linear_ranges;
 };
 
 // The options a model was solved with, for solving again from its trace (its drop models, a
