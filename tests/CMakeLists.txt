@@ -68,6 +68,11 @@ endforeach()
 mpos_add_process_test(NAME e2e_cell_added_sensor SERIAL TIMEOUT 300
   COMMAND python3 ${e2e}/test_cell.py ${bin} added)
 
+# Issue 14, part 6: a part on a conveyor at 1, 10 and 100 mm/s, tracked with and without its
+# velocity fed forward. About 45 s.
+mpos_add_process_test(NAME e2e_cell_line_tracking SERIAL TIMEOUT 300
+  COMMAND python3 ${e2e}/test_cell.py ${bin} line)
+
 # Issue 9's hostile network: mposd against mpos-cellsim with lost, late, duplicated and
 # reordered packets, strays and floods, the robot holding mposd's limits as its own and counting
 # every violation, the books compared with the robot's sum. One seed per cycle and mode here

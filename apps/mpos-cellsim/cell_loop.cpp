@@ -162,6 +162,9 @@ void CellLoop::cycle(std::int64_t scheduled) {
   if (program_.advance(cycle_count_, ipoc_, scheduled)) {
     judge_.new_session();
   }
+  if (!conveyor_.isZero()) {
+    cell_.set_part_offset(cell_.part_offset() + conveyor_ * dt_);
+  }
   cell_.step(judge_.held(), dt_);
   sensors_.sample_for_rsi();
   if (program_.positioning()) {
@@ -217,6 +220,11 @@ void CellLoop::apply(const Command& c) {
       cell_.set_part_offset(c.part);
       event("part: offset " + pose_text(c.part) + ", tool target " +
             pose_text(cell_.target_pose()) + " at IPOC " + std::to_string(ipoc_));
+      break;
+    case CommandKind::kConveyor:
+      conveyor_ = c.part;
+      event("conveyor: the part moves at " + pose_text(conveyor_) + " mm/s from IPOC " +
+            std::to_string(ipoc_));
       break;
     case CommandKind::kZero:
       cell_.set_sensor_zero(c.sensor, c.value);
@@ -329,6 +337,7 @@ void CellLoop::publish(bool wait) {
   s.tool = cell_.tool_pose();
   s.target = cell_.target_pose();
   s.part_offset = cell_.part_offset();
+  s.conveyor = conveyor_;
   s.true_error = cell_.true_error();
   s.correction = judge_.held();
   s.max_step = judge_.max_step();

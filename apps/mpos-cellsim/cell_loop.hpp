@@ -87,9 +87,10 @@ class CellLoop {
   // padding down; config_ comes first so that it is checked before anything is built from it.
   // "cycle" marks state only the cycle thread touches, "shared" what the control side reads.
   CellSimConfig config_;
-  CsvRow pending_row_;        // cycle: this cycle's row, completed next cycle
-  sim::SimulatedCell cell_;   // cycle
-  Snapshot shared_snapshot_;  // shared, under snapshot_mutex_
+  CsvRow pending_row_;                        // cycle: this cycle's row, completed next cycle
+  sim::SimulatedCell cell_;                   // cycle
+  PoseVector conveyor_ = PoseVector::Zero();  // the part's speed, mm/s (cycle)
+  Snapshot shared_snapshot_;                  // shared, under snapshot_mutex_
 
   std::vector<std::string> sensor_names_;
   std::int64_t cycle_ns_;

@@ -114,6 +114,7 @@ struct Snapshot {
   PoseVector tool = PoseVector::Zero();
   PoseVector target = PoseVector::Zero();
   PoseVector part_offset = PoseVector::Zero();
+  PoseVector conveyor = PoseVector::Zero();  // the part's speed, mm/s (X, Y, Z)
   PoseVector true_error = PoseVector::Zero();
   PoseVector correction = PoseVector::Zero();  // held
   PoseVector max_step = PoseVector::Zero();    // largest change of the held correction by an answer

@@ -96,6 +96,18 @@ Command parse_command(std::string_view line, std::span<const std::string> sensor
       }
       c.part[static_cast<Eigen::Index>(d)] = v;
     }
+  } else if (verb == "conveyor") {
+    if (w.size() != 2 && w.size() != 4) {
+      fail("expected 'conveyor VX [VY VZ]' (mm/s)");
+    }
+    c.kind = CommandKind::kConveyor;
+    for (std::size_t d = 1; d < w.size(); ++d) {
+      const double v = number(w[d], "conveyor");
+      if (std::abs(v) > 1000.0) {
+        fail("conveyor: a speed beyond ±1000 mm/s ('" + w[d] + "')");
+      }
+      c.part[static_cast<Eigen::Index>(d - 1)] = v;
+    }
   } else if (verb == "fault" || verb == "zero") {
     expect_words(w, 3, verb == "fault" ? "fault SENSOR dead|freeze|nan|ok" : "zero SENSOR MM");
     c.kind = verb == "fault" ? CommandKind::kFault : CommandKind::kZero;
@@ -210,7 +222,8 @@ Command parse_command(std::string_view line, std::span<const std::string> sensor
     c.kind = CommandKind::kQuit;
   } else {
     fail("unknown request '" + verb +
-         "' (status, part, fault, zero, net lose, net delay, net dup, net reorder, net stray, net "
+         "' (status, part, conveyor, fault, zero, net lose, net delay, net dup, net reorder, net "
+         "stray, net "
          "flood, "
          "can error, can busoff, home, teach, program position, wait, quit)");
   }

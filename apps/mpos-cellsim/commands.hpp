@@ -1,6 +1,7 @@
 #pragma once
 // The cell simulator's control requests, one text line each (see main.cpp's help):
-//   status | part DX DY DZ DA DB DC | fault SENSOR dead|freeze|nan|ok | zero SENSOR MM |
+//   status | part DX DY DZ DA DB DC | conveyor VX [VY VZ] | fault SENSOR dead|freeze|nan|ok |
+//   zero SENSOR MM |
 //   net lose N |
 //   net delay MS N | net dup N | net reorder N DEPTH | net stray IPOC_OFFSET [same|other] |
 //   net flood garbage|rob|foreign EVERY_MS N | can error N | can busoff MS | home | teach |
@@ -22,7 +23,8 @@ enum class CommandKind {
   kStatus,
   kPart,
   kFault,
-  kZero,  // a sensor replaced by one whose zero differs by `value` mm
+  kZero,      // a sensor replaced by one whose zero differs by `value` mm
+  kConveyor,  // the part moves on at `part` (X, Y, Z in mm/s) from now on
   kNetLose,
   kNetDelay,
   kNetDuplicate,  // the next `count` packets go out twice
@@ -49,7 +51,7 @@ enum class FloodKind {
 
 struct Command {
   CommandKind kind = CommandKind::kStatus;
-  PoseVector part = PoseVector::Zero();  // kPart: mm, deg
+  PoseVector part = PoseVector::Zero();  // kPart: mm, deg; kConveyor: mm/s
   std::size_t sensor = 0;                // kFault: index into the sensor names
   sim::SensorFault fault = sim::SensorFault::kNone;
   int count = 0;     // kNetLose, kNetDelay, kNetDuplicate, kNetReorder, kNetFlood, kCanError

@@ -44,6 +44,7 @@ constexpr const char* kRequests = R"(Control requests (mpos-cellsim ctl --contro
                                dead reads 0, freeze repeats the last value, nan has no value
                                (its RSI tag is left out of <Rob>); from the next cycle
   zero SENSOR MM               the sensor is replaced by one that reads MM more (its zero)
+  conveyor VX [VY VZ]          the part moves on at this speed (mm/s), every cycle; 0 stops it
   net lose N                   the next N <Rob> packets are not sent (IPOC still advances)
   net delay MS N               the next N <Rob> packets go out MS ms late
   net dup N                    the next N <Rob> packets arrive twice

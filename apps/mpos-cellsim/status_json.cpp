@@ -70,6 +70,7 @@ nlohmann::ordered_json status_json(const Snapshot& s, const std::vector<std::str
   j["tool_pose"] = pose(s.tool);
   j["target_pose"] = pose(s.target);
   j["part_offset"] = pose(s.part_offset);
+  j["conveyor_mm_s"] = {s.conveyor[0], s.conveyor[1], s.conveyor[2]};
   j["true_error"] = pose(s.true_error);
   j["true_error_max_mm"] = max_translation(s.true_error);
   j["correction"] = pose(s.correction);

@@ -121,7 +121,9 @@ std::vector<CLI::App*> add_daemon_commands(CLI::App& app, DaemonArgs& args) {
   const std::pair<const char*, const char*> commands[] = {
       {"status", "Show mposd's state, signals, counters and latency (JSON)"},
       {"stop", "Stop any motion: zero corrections from now on"},
-      {"track", "Follow the part without end (a moving conveyor)"},
+      {"track",
+       "Follow the part without end (a moving conveyor), its velocity fed forward; --plain "
+       "without (for comparison)"},
       {"position", "Correct until every DOF is within tolerance for the hold time"},
       {"train", "Train: move the robot along each DOF, record the trace, solve and activate"},
       {"model",
@@ -140,6 +142,9 @@ std::vector<CLI::App*> add_daemon_commands(CLI::App& app, DaemonArgs& args) {
   out[3]->add_option("--timeout", args.timeout_s, "Seconds to wait")->capture_default_str();
   out[4]->add_flag("--force", args.force, "Activate the model even if its R² is too low");
   out[4]->add_option("--timeout", args.timeout_s, "Seconds to wait")->capture_default_str();
+  out[2]->add_flag(
+      "--plain", args.plain_tracking,
+      "Track without feeding the part's velocity forward (it then lags a moving part)");
   out[5]->add_option("action", args.model_words, "accept SIGNAL | reteach SIGNAL")->expected(0, 2);
   return out;
 }
@@ -153,6 +158,9 @@ int run_daemon_command(const std::string& name, const DaemonArgs& args) {
       return position_and_wait(args);
     }
     std::string request = name;
+    if (name == "track" && args.plain_tracking) {
+      request = "track plain";
+    }
     if (name == "model") {
       for (const std::string& w : args.model_words) {
         request += " " + w;

@@ -15,6 +15,7 @@ struct DaemonArgs {
   double timeout_s = 120.0;  // train / position --wait: give up after this long
   // model: nothing (show it), or "accept SIGNAL" / "reteach SIGNAL".
   std::vector<std::string> model_words;
+  bool plain_tracking = false;  // track --plain: no velocity feed-forward
 };
 
 // Registers the subcommands; returns them so main can tell which was parsed.

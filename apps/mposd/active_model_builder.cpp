@@ -35,6 +35,16 @@ rt::LoopParams loop_params(const config::DaemonConfig& cfg, const Model* model) 
     p.delay_cycles = model->response->delay_cycles;
     p.lag_s = model->response->lag_s;
   }
+  if (model != nullptr && model->align && model->alignment && model->alignment->applied) {
+    const TraceAlignment& a = *model->alignment;
+    for (std::size_t j = 0; j < a.dofs.size() && j < static_cast<std::size_t>(a.backlash.size());
+         ++j) {
+      p.backlash[static_cast<Eigen::Index>(a.dofs[j])] = a.backlash[static_cast<Eigen::Index>(j)];
+    }
+  }
+  for (const Dof d : cfg.controller.conveyor_dofs) {
+    p.conveyor_mask = static_cast<std::uint8_t>(p.conveyor_mask | (1U << static_cast<unsigned>(d)));
+  }
   p.max_speed_mm_s = cfg.controller.max_speed_mm_s;
   p.max_speed_deg_s = cfg.controller.max_speed_deg_s;
   p.max_step_mm = cfg.limits.max_step_mm;

@@ -213,8 +213,13 @@ std::string Daemon::handle(const std::string& request) {
   if (request == "stop") {
     return ask(rt::LoopRequest::kStop, "motion stopped");
   }
-  if (request == "track") {
-    return ask(rt::LoopRequest::kTrack, "tracking");
+  if (request == "track" || request == "track plain") {
+    rt::ControlRequest r;
+    r.kind = rt::LoopRequest::kTrack;
+    r.feed_forward = request == "track";
+    return pipeline_->request(r)
+               ? std::string("ok: tracking") + (r.feed_forward ? "" : " (no velocity feed-forward)")
+               : std::string("error: request queue full, try again");
   }
   if (request == "position") {
     return ask(rt::LoopRequest::kPosition, "positioning");
@@ -233,7 +238,7 @@ std::string Daemon::handle(const std::string& request) {
     return "ok: shutting down";
   }
   return "error: unknown request '" + request +
-         "' (ping, status, stop, track, position, train, train force, training, "
+         "' (ping, status, stop, track, track plain, position, train, train force, training, "
          "model, model accept SIGNAL, model reteach SIGNAL, shutdown)";
 }
 

@@ -593,9 +593,9 @@ DaemonConfig load_daemon_config(const std::string& file) {
   read_udp_stream(top, cfg);
   top.optional("model", cfg.model);
   if (top.has("controller")) {
-    const MapReader r(
-        top.child("controller"), file, "controller",
-        {"kind", "kp", "gain", "delay_cycles", "lag_ms", "max_speed_mm_s", "max_speed_deg_s"});
+    const MapReader r(top.child("controller"), file, "controller",
+                      {"kind", "kp", "gain", "delay_cycles", "lag_ms", "max_speed_mm_s",
+                       "max_speed_deg_s", "conveyor_dofs"});
     cfg.controller.kind = r.choice("kind", {"predictive", "proportional"}, 0) == 0
                               ? ControllerKind::kPredictive
                               : ControllerKind::kProportional;
@@ -605,6 +605,9 @@ DaemonConfig load_daemon_config(const std::string& file) {
     r.optional("lag_ms", cfg.controller.lag_ms, 0.0, 1000.0);
     r.optional("max_speed_mm_s", cfg.controller.max_speed_mm_s, 1e-3, 1000.0);
     r.optional("max_speed_deg_s", cfg.controller.max_speed_deg_s, 1e-4, 100.0);
+    if (r.has("conveyor_dofs")) {
+      cfg.controller.conveyor_dofs = read_dof_list(r, "conveyor_dofs");
+    }
   }
   if (top.has("limits")) {
     const MapReader r(top.child("limits"), file, "limits",

@@ -124,6 +124,9 @@ struct ControllerConfig {
   double lag_ms = 16.0;          // robot lag until a training has measured it
   double max_speed_mm_s = 10.0;  // the controller never commands faster than this
   double max_speed_deg_s = 1.0;
+  // The DOFs a tracked part moves along (a conveyor's direction): `mpos track` feeds the part's
+  // velocity forward on these only. Empty: nothing is fed forward.
+  std::vector<Dof> conveyor_dofs;
 };
 
 // Safety limits, checked after the controller: a violation stops motion and raises a fault.

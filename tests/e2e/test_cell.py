@@ -26,6 +26,7 @@ import time
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"))
 from cell_harness import Cell  # noqa: E402
 import added_sensor  # noqa: E402
+import line_tracking  # noqa: E402
 
 MAX_STEP_MM = 0.5  # mposd's default limits.max_step_mm
 MAX_STEP_DEG = 0.05
@@ -311,11 +312,29 @@ def added(bin_dir, tmp):
           f"after `mpos model reteach s3`: {r['replaced_with_reteach']}")
 
 
+def line(bin_dir, tmp):
+    """A part entering on a conveyor at 1, 10 and 100 mm/s, tracked with its velocity fed
+    forward and without, on one trained cell at 12 ms (the issue's goals: 0.01 mm at 1 mm/s,
+    0.1 mm at 100 mm/s). Judged on the median of the last second, so that a late answer's
+    single spike (a missed 1.2 mm step at 100 mm/s) does not decide it; the note has the max."""
+    runs = line_tracking.run(bin_dir, tmp, speeds=(1, 10, 100), log=print)
+    by = {(r["speed_mm_s"], r["feed_forward"]): r for r in runs}
+    for speed in (1, 10, 100):
+        fed, plain = by[(speed, True)], by[(speed, False)]
+        check(fed["state"] == "tracking", f"{speed} mm/s: still tracking ({fed['state']})")
+        check(fed["steady_median_mm"] <= fed["goal_mm"] and
+              abs(fed["steady_mean_x_mm"]) <= fed["goal_mm"],
+              f"{speed} mm/s with feed-forward: median {fed['steady_median_mm']:.4f} mm, "
+              f"mean X {fed['steady_mean_x_mm']:+.4f} mm (goal {fed['goal_mm']})")
+        check(plain["steady_mean_x_mm"] < -0.04 * speed,
+              f"{speed} mm/s without: X lags {plain['steady_mean_x_mm']:+.4f} mm")
+
+
 def main():
     bin_dir, case, args = sys.argv[1], sys.argv[2], sys.argv[3:]
     with tempfile.TemporaryDirectory() as tmp:
         try:
-            {"accuracy": accuracy, "added": added, "failure": failure, "observability": observability,
+            {"accuracy": accuracy, "added": added, "failure": failure, "line": line, "observability": observability,
              "telemetry": telemetry, "udp": udp}[case](
                 bin_dir, tmp, *args)
         except Exception as e:  # noqa: BLE001 - report and show the logs

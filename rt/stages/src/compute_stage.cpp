@@ -68,7 +68,10 @@ void ComputeStage::fault(FaultCode code, std::size_t detail) noexcept {
   cmd_.fault_detail = static_cast<std::uint8_t>(detail);
 }
 
-void ComputeStage::start(LoopRequest kind, const TrainingPlan& plan, std::int64_t now_ns) noexcept {
+void ComputeStage::start(const ControlRequest& r, std::int64_t now_ns) noexcept {
+  const LoopRequest kind = r.kind;
+  const TrainingPlan& plan = r.plan;
+  feed_forward_ = r.feed_forward;
   if (kind == LoopRequest::kStop) {
     cmd_.state = LoopState::kIdle;
     return;
@@ -269,7 +272,7 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
   sample_ready_ = false;
   if (pending_) {
     pending_ = false;
-    start(pending_request_.kind, pending_request_.plan, now_ns);
+    start(pending_request_, now_ns);
   }
 
   // Δs over the model's signals; rows of invalid signals and unused rows of J are zero, so the
@@ -383,7 +386,9 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
       return cmd_;
     }
   }
-  apply(controller_.increment(cmd_.delta_r, cmd_.offset, p), p, now_ns);
+  apply(controller_.increment(cmd_.delta_r, cmd_.offset, p,
+                              cmd_.state == LoopState::kTracking && feed_forward_),
+        p, now_ns);
   return cmd_;
 }
 

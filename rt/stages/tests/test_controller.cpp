@@ -16,8 +16,10 @@ struct DelayedRobot {
   double cycle_s;
   std::deque<PoseVector> in_flight;
   PoseVector position = PoseVector::Zero();
+  PoseVector play = PoseVector::Zero();  // gear backlash, full width: the tool follows beyond it
+  PoseVector tool = PoseVector::Zero();
 
-  PoseVector measure(const PoseVector& error) const { return error + position; }
+  PoseVector measure(const PoseVector& error) const { return error + tool; }
   void command(const PoseVector& offset) {
     in_flight.push_back(offset);
     const PoseVector arriving =
@@ -26,6 +28,7 @@ struct DelayedRobot {
       in_flight.pop_front();
     }
     position += (1.0 - std::exp(-cycle_s / lag_s)) * (arriving - position);
+    tool = tool.cwiseMax(position - play / 2.0).cwiseMin(position + play / 2.0);
   }
 };
 
@@ -101,6 +104,92 @@ TEST(Controller, SpeedLimitKeepsTheDirection) {
   const PoseVector out = limit_speed(inc, p);
   EXPECT_NEAR(out[0], -0.12, 1e-12);
   EXPECT_NEAR(out[1], 0.06, 1e-12);
+}
+
+// A part moving at `speed` mm/s along X from 0.5 mm off, tracked for 4 s: the mean |Δr_X| over
+// the last second.
+double tracking_lag(const LoopParams& p, double speed, bool feed_forward, Controller& c) {
+  DelayedRobot robot{p.delay_cycles, p.lag_s, p.cycle_s, {}, PoseVector::Zero()};
+  PoseVector offset = PoseVector::Zero();
+  double sum = 0.0;
+  int count = 0;
+  const int cycles = static_cast<int>(4.0 / p.cycle_s);
+  for (int k = 0; k < cycles; ++k) {
+    PoseVector error = PoseVector::Zero();
+    error[0] = -0.5 - speed * p.cycle_s * k;  // the target runs ahead: Δr = tool − target
+    const PoseVector dr = robot.measure(error);
+    if (k >= cycles - static_cast<int>(1.0 / p.cycle_s)) {
+      sum += std::abs(dr[0]);
+      ++count;
+    }
+    offset += c.increment(dr, offset, p, feed_forward);
+    robot.command(offset);
+  }
+  return sum / count;
+}
+
+TEST(Controller, FeedsAConveyorsVelocityForward) {
+  LoopParams p = params(ControllerKind::kPredictive);
+  p.conveyor_mask = 1U << static_cast<unsigned>(Dof::X);
+  for (const double speed : {1.0, 10.0, 100.0}) {
+    Controller with;
+    Controller without;
+    const double fed = tracking_lag(p, speed, true, with);
+    const double plain = tracking_lag(p, speed, false, without);
+    // Without: about speed × (dead time + lag); with: nothing left of it.
+    EXPECT_GT(plain, speed * 3 * p.cycle_s * 0.8) << speed;
+    EXPECT_LT(fed, 1e-3 * std::max(1.0, speed / 10.0)) << speed << " mm/s: " << fed;
+    EXPECT_NEAR(with.target_velocity()[0], speed, 1e-6 * speed) << speed;
+    EXPECT_EQ(with.target_velocity()[1], 0.0);
+  }
+}
+
+TEST(Controller, FeedsForwardOnlyAlongTheConveyor) {
+  LoopParams p = params(ControllerKind::kPredictive);
+  p.conveyor_mask = 1U << static_cast<unsigned>(Dof::Y);  // the part moves along X: not fed
+  Controller c;
+  Controller plain;
+  EXPECT_NEAR(tracking_lag(p, 10.0, true, c), tracking_lag(p, 10.0, false, plain), 1e-9);
+  EXPECT_EQ(c.target_velocity()[0], 0.0);
+}
+
+// A part that stands, measured with noise, on a robot with 0.15 mm of play: the loop reverses
+// within the play again and again while the tool does not follow. Without the play in the
+// model that looks like a moving part, and feeding it forward keeps the tool wandering; with
+// it, the tool stays as close as plain tracking keeps it.
+TEST(Controller, ThePlayIsNotTakenForAMovingPart) {
+  const auto rms_error = [](double modelled_play, bool feed_forward) {
+    LoopParams p = params(ControllerKind::kPredictive);
+    p.conveyor_mask = 1U << static_cast<unsigned>(Dof::X);
+    p.backlash[0] = modelled_play;
+    DelayedRobot robot{p.delay_cycles, p.lag_s, p.cycle_s, {}, PoseVector::Zero()};
+    robot.play[0] = 0.15;
+    Controller c;
+    PoseVector offset = PoseVector::Zero();
+    std::uint64_t lcg = 12345;
+    double sum = 0.0;
+    const int cycles = 3000;
+    for (int k = 0; k < cycles; ++k) {
+      lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+      const double noise = 0.01 * (static_cast<double>(lcg >> 11U) * 0x1.0p-53 - 0.5);
+      PoseVector error = PoseVector::Zero();
+      error[0] = 0.02;
+      const PoseVector truth = robot.measure(error);
+      PoseVector measured = truth;
+      measured[0] += noise;
+      offset += c.increment(measured, offset, p, feed_forward);
+      robot.command(offset);
+      if (k >= cycles / 2) {
+        sum += truth[0] * truth[0];
+      }
+    }
+    return std::sqrt(sum / (cycles / 2));
+  };
+  const double plain = rms_error(0.15, false);
+  const double modelled = rms_error(0.15, true);
+  const double unmodelled = rms_error(0.0, true);
+  EXPECT_LT(modelled, 1.5 * plain + 1e-3) << modelled << " vs plain " << plain;
+  EXPECT_GT(unmodelled, 1.5 * modelled) << unmodelled << " vs " << modelled;
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <array>
 #include <cstdint>
 
+#include "mpos/hal/pose.hpp"
+
 #include "mpos/hal/dof.hpp"
 #include "mpos/hal/model_variant.hpp"
 #include "mpos/hal/signal_frame.hpp"
@@ -22,10 +24,15 @@ enum class ControllerKind : std::uint8_t { kProportional, kPredictive };
 struct LoopParams {
   double cycle_s = 0.012;
   ControllerKind controller = ControllerKind::kPredictive;
-  double kp = 0.2;               // proportional: the paper's gain
-  double gain = 0.6;             // predictive: gain on the predicted deviation
-  int delay_cycles = 3;          // predictive: the robot's dead time, cycles (from the training)
-  double lag_s = 0.016;          // predictive: its first-order lag (from the training)
+  double kp = 0.2;       // proportional: the paper's gain
+  double gain = 0.6;     // predictive: gain on the predicted deviation
+  int delay_cycles = 3;  // predictive: the robot's dead time, cycles (from the training)
+  double lag_s = 0.016;  // predictive: its first-order lag (from the training)
+  // Bit d (a Dof): a tracked part may move along it, its velocity is fed forward (controller.hpp).
+  std::uint8_t conveyor_mask = 0;
+  // The robot's play per DOF (full width, mm and deg; from the training's trace alignment): the
+  // tool follows a reversing command only once it is taken up.
+  PoseVector backlash = PoseVector::Zero();
   double max_speed_mm_s = 10.0;  // the controller's own limit (normal motion)
   double max_speed_deg_s = 1.0;
   double max_step_mm = 0.5;  // safety limits: exceeding one is a fault

@@ -23,6 +23,9 @@ enum class LoopRequest : std::uint8_t { kPosition, kTrack, kStop, kTrain };
 struct ControlRequest {
   LoopRequest kind = LoopRequest::kStop;
   TrainingPlan plan;
+  // kTrack: estimate the part's velocity and feed it forward (controller.hpp); off tracks as
+  // positioning does, lagging a moving part.
+  bool feed_forward = true;
 };
 
 // One row of the training trace, handed to the non-RT side through a ring; outside a training,
@@ -85,7 +88,7 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
 
  private:
   void fault(FaultCode code, std::size_t detail) noexcept;
-  void start(LoopRequest kind, const TrainingPlan& plan, std::int64_t now_ns) noexcept;
+  void start(const ControlRequest& r, std::int64_t now_ns) noexcept;
   const ModelJacobian* select_jacobian(const ActiveModel& model, bool& blind,
                                        Dof& blind_dof) noexcept;
   bool converged(const ActiveModel& model) noexcept;
@@ -110,6 +113,7 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
 
   CorrectionCommand cmd_;
   Controller controller_;
+  bool feed_forward_ = true;  // of the current tracking
   bool pending_ = false;
   ControlRequest pending_request_;
   std::int64_t started_ns_ = 0;

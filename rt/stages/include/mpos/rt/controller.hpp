@@ -12,6 +12,16 @@
 //   flight — a Smith predictor — which lets the gain be high without overshoot.
 // Both scale the increment down uniformly (translation and rotation each) to the configured
 // speed.
+//
+// Tracking a moving part (a conveyor), the predictive controller also feeds the part's velocity
+// forward: the target's position in this motion's frame is the modelled robot offset less its
+// deviation (response − Δr), its velocity v the slope of a straight line fitted to the last
+// kVelocityWindow of those, and the command aims where the target will be once it has acted
+// (the dead time and the lag a first-order servo adds to a ramp) and moves by v·cycle besides.
+// Without it the robot lags the part by about v × (dead time + lag) plus what the gain leaves (0.06
+// mm at 1 mm/s, 6 mm at 100 mm/s at 12 ms on the simulated cell). Only along the configured
+// conveyor DOFs (LoopParams::conveyor_mask), and with the robot's play (measured by the training)
+// in the model of where the tool is: see estimate_velocity.
 
 #include <array>
 #include <cstdint>
@@ -36,14 +46,23 @@ class Controller {
   // The increment for this cycle, given Δr and the correction offset commanded so far in this
   // motion (what the robot has been told, whether or not it has acted on it yet).
   // The kind, gains and response model come from p.
-  PoseVector increment(const PoseVector& delta_r, const PoseVector& commanded,
-                       const LoopParams& p) noexcept;
+  // `feed_forward`: the target moves; estimate its velocity and feed it forward (predictive
+  // only; see the file comment).
+  PoseVector increment(const PoseVector& delta_r, const PoseVector& commanded, const LoopParams& p,
+                       bool feed_forward = false) noexcept;
+
+  // The target's velocity as the last feed-forward step estimated it (per second; zero until
+  // the window is full).
+  const PoseVector& target_velocity() const noexcept { return velocity_; }
 
   // What has been commanded but, by the response model, not carried out yet (either kind of
   // controller): the robot is still moving while this is not small.
   const PoseVector& in_flight() const noexcept { return in_flight_; }
 
   static constexpr int kMaxDelayCycles = 63;
+  static constexpr std::size_t kVelocityWindow = 32;
+  // A velocity is fed forward only where its slope is this many standard errors from zero.
+  static constexpr double kSignificance = 4.0;
 
  private:
   // Commanded offsets of the last cycles, newest at head_: the dead-time line.
@@ -54,6 +73,15 @@ class Controller {
   PoseVector response_ = PoseVector::Zero();  // modelled robot offset (relative to base_)
   PoseVector in_flight_ = PoseVector::Zero();
   bool started_ = false;
+  // The target's last positions (response − Δr), newest at target_head_, for its velocity.
+  std::array<PoseVector, kVelocityWindow> target_{};
+  std::size_t target_head_ = 0;
+  std::size_t target_filled_ = 0;
+  PoseVector velocity_ = PoseVector::Zero();
+  // Where the response model puts the tool itself: response_ through the play (LoopParams::
+  // backlash), so that a command reversing within the play is not taken for the target moving.
+  PoseVector tool_ = PoseVector::Zero();
+  void estimate_velocity(const PoseVector& target, double cycle_s, std::uint8_t dofs) noexcept;
 };
 
 }  // namespace mpos::rt
