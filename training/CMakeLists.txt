@@ -14,6 +14,8 @@ add_library(mpos_training
   src/linear_range_check.cpp
   src/linear_range_json.cpp
   src/observability.cpp
+  src/observability_advice.cpp
+  src/point_sensor.cpp
   src/report.cpp
   src/response_fit.cpp
   src/solve_variants.cpp

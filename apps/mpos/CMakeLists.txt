@@ -3,7 +3,8 @@ add_subdirectory(doctor)
 add_library(mpos_cli STATIC daemon_commands.cpp name_lists.cpp solve_command.cpp
   telemetry_options.cpp monitor_command.cpp record_command.cpp plot_command.cpp
   same_file.cpp robot_config_command.cpp rsi_ethernet_config.cpp robot_handshake.cpp
-  rsi_diagram.cpp krl_program.cpp robot_readme.cpp doctor_command.cpp tune_irqs_command.cpp)
+  rsi_diagram.cpp krl_program.cpp robot_readme.cpp doctor_command.cpp tune_irqs_command.cpp
+  advise_command.cpp)
 target_include_directories(mpos_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mpos_cli PUBLIC mpos_training mpos_control mpos_telemetry mpos_doctor
   CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE mposd_core mpos_warnings)

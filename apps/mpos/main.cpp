@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "advise_command.hpp"
 #include "daemon_commands.hpp"
 #include "doctor_command.hpp"
 #include "exit_codes.hpp"
@@ -37,6 +38,8 @@ int run(int argc, char** argv) {
   CLI::App* doctor = mpos::cli::add_doctor_command(app, doctor_args);
   mpos::cli::TuneIrqsArgs tune_irqs_args;
   CLI::App* tune_irqs = mpos::cli::add_tune_irqs_command(app, tune_irqs_args);
+  mpos::cli::AdviseArgs advise_args;
+  CLI::App* advise = mpos::cli::add_advise_command(app, advise_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -70,6 +73,9 @@ int run(int argc, char** argv) {
     }
     if (tune_irqs->parsed()) {
       return mpos::cli::run_tune_irqs(tune_irqs_args);
+    }
+    if (advise->parsed()) {
+      return mpos::cli::run_advise(advise_args);
     }
     for (CLI::App* cmd : daemon_commands) {
       if (cmd->parsed()) {
