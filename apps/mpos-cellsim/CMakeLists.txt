@@ -7,6 +7,7 @@ add_library(mpos_cellsim_core STATIC
   cellsim_types.cpp
   commands.cpp
   csv_log.cpp
+  extra_sensor.cpp
   net_faults.cpp
   rob_packet.cpp
   robot_monitor.cpp

@@ -25,6 +25,7 @@
 #include "cell_loop.hpp"
 #include "commands.hpp"
 #include "csv_log.hpp"
+#include "extra_sensor.hpp"
 #include "mpos/net/control_server.hpp"
 #include "mpos/text/number_text.hpp"
 #include "status_json.hpp"
@@ -365,6 +366,10 @@ int run(int argc, char** argv) {
   app.add_flag("--added-sensor", added_sensor,
                "A fifth sensor s5 on the box's +X face (one an integrator adds after the "
                "training; it can stand in for s3); its default tag is AK.A5");
+  std::vector<std::string> extra_sensors;
+  app.add_option("--extra-sensor", extra_sensors,
+                 "Add a sensor NAME:X,Y,Z:DX,DY,DZ[:SIGMA] (tool frame, mm; as mpos advise "
+                 "--sensor); repeatable; its default tag is the next AK.An");
   app.add_option("--sensor-tags", sensor_tags, "RSI input tags, one per sensor in order")
       ->capture_default_str()
       ->delimiter(',');
@@ -476,10 +481,22 @@ int run(int argc, char** argv) {
                 : sensors == "udp" ? mpos::cellsim::SensorTransport::kUdp
                                    : mpos::cellsim::SensorTransport::kCan;
   cfg.can_base_id = parse_can_id(can_base_id, "--can-base-id");
+  // The cell first: the added sensors go onto it.
+  cfg.cell.geometry = mpos::sim::CellGeometry::by_name(cell_name);
   if (added_sensor) {
     cfg.cell.geometry.sensors.push_back(mpos::sim::CellGeometry::added_x_sensor());
     if (app.count("--sensor-tags") == 0) {
       sensor_tags.emplace_back("AK.A5");
+    }
+  }
+  for (const std::string& spec : extra_sensors) {
+    try {
+      cfg.cell.geometry.sensors.push_back(mpos::cellsim::extra_sensor(spec));
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError("--extra-sensor", e.what());
+    }
+    if (app.count("--sensor-tags") == 0) {
+      sensor_tags.push_back("AK.A" + std::to_string(sensor_tags.size() + 1));
     }
   }
   cfg.sensor_tags = sensor_tags;
@@ -494,7 +511,6 @@ int run(int argc, char** argv) {
   }
   cfg.csv = !csv_path.empty();
   cfg.cell.seed = seed;
-  cfg.cell.geometry = mpos::sim::CellGeometry::by_name(cell_name);
   cfg.net_seed = seed;
   cfg.cell.robot.delay_cycles = delay_cycles;
   cfg.cell.robot.lag_s = lag_ms / 1000.0;
