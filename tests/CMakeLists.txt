@@ -68,6 +68,11 @@ endforeach()
 mpos_add_process_test(NAME e2e_cell_added_sensor SERIAL TIMEOUT 300
   COMMAND python3 ${e2e}/test_cell.py ${bin} added)
 
+# Issue 14: the observability advisor's suggested sensor for the poorly observable B, added to
+# the cell; the R² it predicted against a training with it. About 25 s.
+mpos_add_process_test(NAME e2e_cell_advise SERIAL TIMEOUT 300
+  COMMAND python3 ${e2e}/test_cell_advise.py ${bin})
+
 # Issue 9's hostile network: mposd against mpos-cellsim with lost, late, duplicated and
 # reordered packets, strays and floods, the robot holding mposd's limits as its own and counting
 # every violation, the books compared with the robot's sum. One seed per cycle and mode here
