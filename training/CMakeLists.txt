@@ -46,6 +46,7 @@ if(MPOS_BUILD_TESTS)
     tests/test_tall_qr.cpp
     tests/test_linear_range.cpp
     tests/test_linear_range_check.cpp
+    tests/test_observability_advice.cpp
     LIBS mpos_training)
   # src/ too: test_singular_values and test_tall_qr check detail:: pieces of the solve directly.
   target_include_directories(training_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support

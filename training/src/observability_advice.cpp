@@ -267,36 +267,33 @@ std::string diagnosis_of(const WhitenedFit& fit, const Solution& solution, Eigen
   const Dof dof = solution.dofs[static_cast<std::size_t>(target)];
   const std::string name(dof_name(dof));
   const std::string over =
-      " over ±" + format_significant(fit.half_range[target], 3) + " " + std::string(dof_unit(dof));
-  // The other DOFs that take part in the direction (beyond a fifth of it, in scaled units).
-  std::string with;
-  for (Eigen::Index k = 0; k < direction.size(); ++k) {
-    const double scaled = direction[k] / fit.half_range[k] * fit.half_range[target];
-    if (k != target && std::abs(scaled) > 0.2) {
-      const Dof other = solution.dofs[static_cast<std::size_t>(k)];
-      with += (with.empty() ? "" : ", ") + format_significant(direction[k], 2) + " " +
-              std::string(dof_unit(other)) + " of " + std::string(dof_name(other));
-    }
-  }
-  const std::string seen = "the signals see it by only " + format_significant(response_snr, 2) +
-                           " times their scatter" + over;
-  if (!with.empty()) {
-    return "the signals respond to " + name + " as they do to " + name + " moving with " + with +
-           " per " + std::string(dof_unit(dof)) + ": along that combination " + seen;
-  }
+      "over ±" + format_significant(fit.half_range[target], 3) + " " + std::string(dof_unit(dof));
   Eigen::Index best = 0;
   const double raw = fit.whitened.row(target).cwiseAbs().maxCoeff(&best);
   const std::string signal = solution.signal_figures[static_cast<std::size_t>(best)].name;
   if (raw < kVisibleSnr) {
-    return "no signal changes with " + name + ": " + over.substr(1) + " the largest change is " +
+    return "no signal changes with " + name + ": " + over + " the largest change is " +
            format_significant(std::abs(fit.sensitivity(target, best)) * fit.half_range[target], 2) +
            " mm (" + signal + ") against its scatter of " +
            format_significant(fit.scatter[best], 2) + " mm";
   }
-  return "no signal changes with " + name + " beyond what the other DOFs explain: " + signal +
-         " changes by " + format_significant(raw, 2) + " times its scatter" + over +
-         ", but the part of it no other DOF gives is only " + format_significant(response_snr, 2) +
-         " times the scatter";
+  // The signals see the DOF, but as they see a motion of others with it: name those, each by
+  // its part of the direction over the ranges (a twentieth of the DOF's own part or more).
+  std::string with;
+  for (Eigen::Index k = 0; k < direction.size(); ++k) {
+    const double part = std::abs(direction[k] / fit.half_range[k]) * fit.half_range[target];
+    if (k != target && part >= 0.05) {
+      const Dof other = solution.dofs[static_cast<std::size_t>(k)];
+      with += (with.empty() ? "" : " and ") + format_significant(direction[k], 3) + " " +
+              std::string(dof_unit(other)) + " of " + std::string(dof_name(other));
+    }
+  }
+  return "the signals respond to " + name + " as they do to " +
+         (with.empty() ? "the other DOFs" : with + " per " + std::string(dof_unit(dof))) + ": " +
+         signal + " changes by " + format_significant(raw, 2) + " times its scatter " + over +
+         ", but along that combination the signals change by only " +
+         format_significant(response_snr, 2) + " times their scatter, so " + name +
+         " cannot be told apart";
 }
 
 }  // namespace
