@@ -5,6 +5,9 @@ mpos_add_gtest(test_lease_tests test_lease.cpp)
 mpos_add_process_test(NAME cli_solve
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_solve_cli.sh
           $<TARGET_FILE:mpos> ${PROJECT_SOURCE_DIR})
+mpos_add_process_test(NAME cli_advise
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_advise_cli.sh
+          $<TARGET_FILE:mpos> ${PROJECT_SOURCE_DIR})
 # The README's numpy.genfromtxt line, run as written on the shipped traces (Debian's python3 with
 # python3-numpy: MPOS_PYTHON3, the interpreter `mpos plot` uses).
 mpos_add_process_test(NAME readme_numpy_recipe
