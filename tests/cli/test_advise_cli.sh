@@ -5,29 +5,9 @@
 set -u
 mpos=$(realpath "$1")
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 xyz=$src/training/examples/xyz.trace.csv
 xyzb=$src/training/examples/xyzb.trace.csv
-passed=0
-failed=0
-
-run() {
-  local want=$1
-  shift
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  local got=$?
-  if [ "$got" -ne "$want" ]; then
-    echo "  exit $got, expected $want: $*"
-    sed 's/^/    /' "$tmp/err" | head -5
-    return 1
-  fi
-}
-check() {
-  if "$2"; then passed=$((passed + 1)); else echo "FAIL: $1"; failed=$((failed + 1)); fi
-}
-out_has() { grep -qF -- "$1" "$tmp/out" || { echo "  stdout lacks: $1"; cat "$tmp/out"; return 1; }; }
-err_has() { grep -qF -- "$1" "$tmp/err" || { echo "  stderr lacks: $1"; cat "$tmp/err"; return 1; }; }
+. "$(dirname "$0")/cli_harness.sh"
 # json_r2 SENSOR_INDEX DOF: the predicted R² from the JSON in $tmp/out.
 json_r2() { python3 -c "import json,sys; print(json.load(open('$tmp/out'))['predictions'][$1]['r2']['$2'])"; }
 

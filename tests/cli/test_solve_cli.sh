@@ -4,37 +4,9 @@
 set -u
 mpos=$(realpath "$1")
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 xyz=$src/training/examples/xyz.trace.csv
 xyzb=$src/training/examples/xyzb.trace.csv
-passed=0
-failed=0
-
-# run EXPECTED_EXIT CMD...: runs the command, keeps stdout/stderr in $tmp/out, $tmp/err.
-run() {
-  local want=$1
-  shift
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  local got=$?
-  if [ "$got" -ne "$want" ]; then
-    echo "  exit $got, expected $want: $*"
-    sed 's/^/    /' "$tmp/err" | head -5
-    return 1
-  fi
-}
-check() {
-  local name=$1
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    echo "FAIL: $name"
-    failed=$((failed + 1))
-  fi
-}
-out_has() { grep -qF -- "$1" "$tmp/out" || { echo "  stdout lacks: $1"; return 1; }; }
-err_has() { grep -qF -- "$1" "$tmp/err" || { echo "  stderr lacks: $1"; cat "$tmp/err"; return 1; }; }
+. "$(dirname "$0")/cli_harness.sh"
 # Every R^2 on the table's R^2 line is above the given bound, for the first N DOFs.
 r2_above() {
   local bound=$1 count=$2
