@@ -5,6 +5,9 @@ mpos_add_gtest(test_lease_tests test_lease.cpp)
 mpos_add_process_test(NAME cli_solve
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_solve_cli.sh
           $<TARGET_FILE:mpos> ${PROJECT_SOURCE_DIR})
+mpos_add_process_test(NAME cli_advise
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_advise_cli.sh
+          $<TARGET_FILE:mpos> ${PROJECT_SOURCE_DIR})
 # The README's numpy.genfromtxt line, run as written on the shipped traces (Debian's python3 with
 # python3-numpy: MPOS_PYTHON3, the interpreter `mpos plot` uses).
 mpos_add_process_test(NAME readme_numpy_recipe
@@ -72,6 +75,11 @@ mpos_add_process_test(NAME e2e_cell_added_sensor SERIAL TIMEOUT 300
 # velocity fed forward. About 45 s.
 mpos_add_process_test(NAME e2e_cell_line_tracking SERIAL TIMEOUT 300
   COMMAND python3 ${e2e}/test_cell.py ${bin} line)
+
+# Issue 14: the observability advisor's suggested sensor for the poorly observable B, added to
+# the cell; the R² it predicted against a training with it. About 25 s.
+mpos_add_process_test(NAME e2e_cell_advise SERIAL TIMEOUT 300
+  COMMAND python3 ${e2e}/test_cell_advise.py ${bin})
 
 # Issue 9's hostile network: mposd against mpos-cellsim with lost, late, duplicated and
 # reordered packets, strays and floods, the robot holding mposd's limits as its own and counting
