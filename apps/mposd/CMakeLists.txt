@@ -16,6 +16,7 @@ add_library(mposd_core STATIC
   status_json.cpp
   daemon_config.cpp
   can_signal_config.cpp
+  derived_signal_config.cpp
   camera_config_reader.cpp
   handshake_config_reader.cpp
   rsi_link_setup.cpp

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "active_model_builder.hpp"
+#include "derived_signal_config.hpp"
 #include "mpos/hal/clock.hpp"
 #include "mpos/training/model_file.hpp"
 #include "rsi_link_setup.hpp"
@@ -146,6 +147,10 @@ Daemon::Daemon(config::DaemonConfig cfg)
   }
   if (any_rsi) {
     pipeline_->use_rsi_tags(*rsi_tags_);  // judged in the compute thread, from each packet
+  }
+  // Evaluated in the compute thread once every source's values are in (derived_signal_config.hpp).
+  if (const rt::DerivedSignals derived = config::make_derived_signals(cfg_); !derived.empty()) {
+    pipeline_->use_derived_signals(derived);
   }
   sources_ = std::make_unique<SignalSources>(cfg_, acquisition_);
   sources_->start();  // a missing device stops start-up here, named with its config line

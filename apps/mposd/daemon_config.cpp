@@ -14,6 +14,7 @@
 #include "camera_config_reader.hpp"
 #include "can_signal_config.hpp"
 #include "control_socket.hpp"
+#include "derived_signal_config.hpp"
 #include "handshake_config_reader.hpp"
 #include "mpos/hal/robot_link.hpp"
 #include "mpos/hal/signal_frame.hpp"
@@ -255,7 +256,9 @@ MapReader signal_reader(const YAML::Node& node, const std::string& file, std::st
            "interface", "id", "extended", "fd", "byte", "bytes", "byte_order", "signed", "scale",
            "offset", "unit", "request",
            // source: camera (camera_config_reader.hpp)
-           "camera", "feature", "output"}};
+           "camera", "feature", "output",
+           // source: derived (derived_signal_config.hpp); model: any signal
+           "op", "inputs", "positions", "model"}};
 }
 
 void read_signals(const MapReader& top, DaemonConfig& cfg) {
@@ -285,12 +288,12 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
                              r.where(first->second) + ")");
     }
     if (!r.has("source")) {
-      r.fail_key("source", "missing (required: rsi, udp, replay, can or camera)");
+      r.fail_key("source", "missing (required: rsi, udp, replay, can, camera or derived)");
     }
-    static constexpr std::array<SourceKind, 5> kKinds = {
-        SourceKind::kRsiTag, SourceKind::kUdpStream, SourceKind::kReplay, SourceKind::kCan,
-        SourceKind::kCamera};
-    s.source = kKinds[r.choice("source", {"rsi", "udp", "replay", "can", "camera"}, 0)];
+    static constexpr std::array<SourceKind, 6> kKinds = {
+        SourceKind::kRsiTag, SourceKind::kUdpStream, SourceKind::kReplay,
+        SourceKind::kCan,    SourceKind::kCamera,    SourceKind::kDerived};
+    s.source = kKinds[r.choice("source", {"rsi", "udp", "replay", "can", "camera", "derived"}, 0)];
     s.where = r.where(list[i]) + ": " + path + " '" + s.name + "'";
     if (s.source == SourceKind::kCan) {
       read_can_signal(r, s.can);
@@ -305,6 +308,12 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
     if (s.source != SourceKind::kCan && s.source != SourceKind::kCamera) {
       r.refuse(kScaledSignalKeys, "only for source: can or camera");
     }
+    if (s.source == SourceKind::kDerived) {
+      read_derived_signal(r, s);
+    } else {
+      r.refuse(kDerivedSignalKeys, "only for source: derived");
+    }
+    r.optional("model", s.model);
     if (s.source == SourceKind::kRsiTag) {
       r.required("tag", s.tag);
       const auto& tags = cfg.robot.input_tags;
@@ -345,6 +354,7 @@ void read_signals(const MapReader& top, DaemonConfig& cfg) {
     }
     cfg.signals.push_back(s);
   }
+  resolve_derived_signals(top, cfg);
 }
 
 // The signal sources start-up builds (the RSI tags, the UDP stream, the replay, one per CAN
@@ -355,8 +365,8 @@ void check_source_count(const MapReader& top, const DaemonConfig& cfg) {
   for (const SignalConfig& s : cfg.signals) {
     if (s.source == SourceKind::kCan) {
       interfaces.insert(s.can.interface);
-    } else if (s.source != SourceKind::kCamera) {
-      shared.insert(s.source);
+    } else if (s.source != SourceKind::kCamera && s.source != SourceKind::kDerived) {
+      shared.insert(s.source);  // derived signals are computed, from no source
     }
   }
   const std::size_t sources = shared.size() + interfaces.size() + cfg.cameras.size();

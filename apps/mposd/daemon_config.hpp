@@ -9,6 +9,7 @@
 
 #include "mpos/gpiod/gpio_handshake.hpp"
 #include "mpos/hal/dof.hpp"
+#include "mpos/rt/derived_signals.hpp"
 #include "mpos/socketcan/can_signal.hpp"
 #include "mpos/v4l2/camera_config.hpp"
 
@@ -56,7 +57,17 @@ struct RobotConfig {
   bool holdon = false;
 };
 
-enum class SourceKind { kRsiTag, kUdpStream, kReplay, kCan, kCamera };
+// kDerived: computed from other signals (derived_signal_config.hpp), not measured.
+enum class SourceKind { kRsiTag, kUdpStream, kReplay, kCan, kCamera, kDerived };
+
+// A derived signal (source: derived): its op over the named inputs, evaluated in the compute
+// thread (rt/stages derived_signals.hpp).
+struct DerivedSignalConfig {
+  rt::DerivedOp op = rt::DerivedOp::kDifference;
+  std::vector<std::string> inputs;    // signal names, as configured
+  std::vector<std::size_t> input_of;  // their indices in DaemonConfig::signals
+  std::vector<double> positions;      // mm along the line, one per input (line ops only)
+};
 
 // A signal in a CAN frame (source: can): the interface, the field's layout, and an optional
 // request frame for a sensor that answers only when asked.
@@ -83,12 +94,17 @@ struct CameraSignalConfig {
 struct SignalConfig {
   std::string name;
   SourceKind source = SourceKind::kRsiTag;
-  std::string tag;            // kRsiTag: the RSI tag, e.g. "AK.A1" or "DiL"
-  int channel = 0;            // kUdpStream: index of the value in the datagram
-  std::string column;         // kReplay: the trace's signal name (default: name)
-  CanSignalConfig can;        // kCan
-  CameraSignalConfig camera;  // kCamera
-  std::string where;          // "mposd.yaml:42:5: signals[3] 'd4'": where it was configured
+  std::string tag;              // kRsiTag: the RSI tag, e.g. "AK.A1" or "DiL"
+  int channel = 0;              // kUdpStream: index of the value in the datagram
+  std::string column;           // kReplay: the trace's signal name (default: name)
+  CanSignalConfig can;          // kCan
+  CameraSignalConfig camera;    // kCamera
+  DerivedSignalConfig derived;  // kDerived
+  // false: measured (and recorded in the training and control traces, shown in telemetry) but
+  // not a model signal: the training's solve leaves it out. For the raw inputs of a derived
+  // signal that the model should see only through it.
+  bool model = true;
+  std::string where;  // "mposd.yaml:42:5: signals[3] 'd4'": where it was configured
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   double timeout_ms = 100.0;                                  // older is invalid
@@ -197,6 +213,7 @@ struct DaemonConfig {
   RobotConfig robot;
   double acquisition_hz = 250.0;
   std::vector<SignalConfig> signals;
+  std::vector<std::size_t> derived_order;  // the derived signals, inputs before their users
   std::vector<CameraSetup> cameras;
   HandshakeConfig handshake;
   UdpStreamConfig udp_stream;

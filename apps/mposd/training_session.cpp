@@ -173,9 +173,18 @@ TrainingOutcome TrainingSession::finish() const {
 
   SolveOptions options;
   options.min_r2 = cfg_.training.min_r2;
+  // The trace has every configured signal; the model only those not marked `model: false`.
+  std::vector<Eigen::Index> used;
+  for (std::size_t i = 0; i < cfg_.signals.size(); ++i) {
+    if (cfg_.signals[i].model) {
+      options.signal_columns.push_back(i);
+      used.push_back(static_cast<Eigen::Index>(i));
+    }
+  }
   // The robot's response: what the sensors saw (Jᵀ·Δs) against what was commanded, from a
   // first solve (solve_and_write_model solves again: it is cheap, and the model is one code path).
-  const Eigen::MatrixXd ds = out.trace.s.rowwise() - out.trace.nominal_s.transpose();
+  const Eigen::MatrixXd ds =
+      (out.trace.s.rowwise() - out.trace.nominal_s.transpose())(Eigen::all, used);
   if (ds.allFinite()) {
     out.response = fit_robot_response(commanded, ds * solve(out.trace, options).jacobian,
                                       cfg_.robot.cycle_ms / 1000.0);

@@ -84,7 +84,7 @@ Pipeline::Pipeline(const PipelineConfig& config, RobotLink& link, AcquisitionSta
       model_(ActiveModel{}),
       command_view_(CorrectionCommand{}),
       frame_view_(SignalFrame{}),
-      tag_frame_view_(SignalFrame{}),
+      compute_frame_view_(SignalFrame{}),
       rsi_handshake_(config.request_tag) {}
 
 void Pipeline::use_handshake(DigitalIo& io) {
@@ -124,6 +124,15 @@ void Pipeline::use_rsi_tags(RsiTagSource& tags) {
   tag_stage_.configure(acquisition_.count(), acquisition_.limits());
   tag_stage_.add_source(&tags);
   rsi_tags_ = &tags;
+  compute_mask_ |= tags.frame_mask();
+}
+
+void Pipeline::use_derived_signals(const DerivedSignals& derived) {
+  if (running_) {
+    throw std::logic_error("derived signals connected to a running pipeline");
+  }
+  derived_ = derived;
+  compute_mask_ |= derived.mask();
 }
 
 Pipeline::~Pipeline() { stop(); }
@@ -184,8 +193,8 @@ CorrectionCommand Pipeline::last_command() noexcept { return command_view_.lates
 
 SignalFrame Pipeline::last_frame() noexcept {
   SignalFrame frame = frame_view_.latest();
-  if (rsi_tags_ != nullptr) {
-    overlay(frame, tag_frame_view_.latest(), rsi_tags_->frame_mask());
+  if (compute_mask_ != 0) {
+    overlay(frame, compute_frame_view_.latest(), compute_mask_);
   }
   return frame;
 }
@@ -456,13 +465,16 @@ void Pipeline::compute_loop() noexcept {
 
 const SignalFrame& Pipeline::current_frame(std::int64_t now_ns) noexcept {
   const SignalFrame& acquired = frames_.latest();
-  if (rsi_tags_ == nullptr) {
+  if (compute_mask_ == 0) {
     return acquired;
   }
-  const SignalFrame& tags = tag_stage_.step(now_ns);
-  tag_frame_view_.publish(tags);
   merged_ = acquired;
-  overlay(merged_, tags, rsi_tags_->frame_mask());
+  if (rsi_tags_ != nullptr) {
+    overlay(merged_, tag_stage_.step(now_ns), rsi_tags_->frame_mask());
+  }
+  // After every source's values are in: a derived signal may read RSI-tag signals.
+  derived_.evaluate(merged_);
+  compute_frame_view_.publish(merged_);
   return merged_;
 }
 

@@ -31,6 +31,7 @@
 #include "mpos/rt/acquisition_stage.hpp"
 #include "mpos/rt/cache_line.hpp"
 #include "mpos/rt/compute_stage.hpp"
+#include "mpos/rt/derived_signals.hpp"
 #include "mpos/rt/latency_stats.hpp"
 #include "mpos/rt/rsi_answer.hpp"
 #include "mpos/rt/rsi_handshake.hpp"
@@ -144,6 +145,10 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   // stage's (configure that first). Connect before start().
   void use_rsi_tags(RsiTagSource& tags);
   const RsiTagSource* rsi_tags() const noexcept { return rsi_tags_; }
+  // The derived signals, evaluated in the compute thread after the RSI-tag signals are judged
+  // and before the compute stage forms Δs: training rows, the control trace and last_frame()
+  // carry them like measured ones. Connect before start().
+  void use_derived_signals(const DerivedSignals& derived);
   // The handshake on other lines than the RSI tags (GPIO): the compute thread reads its request
   // each packet and drives done, fault, in-tolerance and the camera trigger. Not with a request
   // tag configured (one handshake source at a time). Connect before start().
@@ -175,8 +180,8 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
 
   const LinkCounters& link_counters() const noexcept { return counters_; }
   CorrectionCommand last_command() noexcept;  // newest command the compute stage produced
-  // The newest signal values: the acquisition stage's frame, with the RSI-tag signals from the
-  // newest packet the compute thread judged.
+  // The newest signal values: the acquisition stage's frame, with the RSI-tag and derived
+  // signals of the newest frame the compute thread stepped on.
   SignalFrame last_frame() noexcept;
   // Packets answered with an older command because compute had not finished the command of the
   // packet itself within the answer budget (or, with a budget of 0, the previous packet's).
@@ -260,9 +265,11 @@ class Pipeline {  // NOLINT(clang-analyzer-optin.performance.Padding)
   TripleBuffer<ActiveModel> model_;               // non-RT → compute
   TripleBuffer<CorrectionCommand> command_view_;  // compute → non-RT
   TripleBuffer<SignalFrame> frame_view_;          // acquisition → non-RT
-  TripleBuffer<SignalFrame> tag_frame_view_;      // compute → non-RT (the RSI-tag signals)
+  TripleBuffer<SignalFrame> compute_frame_view_;  // compute → non-RT (RSI-tag, derived signals)
   AcquisitionStage tag_stage_;                    // compute: judges the RSI-tag signals
   RsiTagSource* rsi_tags_ = nullptr;
+  DerivedSignals derived_;          // compute: evaluated on every frame it steps on
+  std::uint64_t compute_mask_ = 0;  // the slots compute writes: RSI-tag and derived signals
   RsiTagHandshake rsi_handshake_;   // compute: the request tag, when no other handshake is used
   DigitalIo* handshake_ = nullptr;  // compute: the GPIO handshake, if any
   SignalFrame merged_;              // compute's scratch: the frame it steps on
