@@ -39,6 +39,7 @@ target_link_libraries(mposd PRIVATE mposd_core CLI11::CLI11 mpos_version mpos_wa
 
 if(MPOS_BUILD_TESTS)
   mpos_add_gtest(mposd_tests tests/test_daemon_config.cpp tests/test_camera_config_reader.cpp
+                 tests/test_derived_signal_config.cpp
                  tests/test_handshake_config_reader.cpp tests/test_control_socket.cpp
                  tests/test_log_throttle.cpp tests/test_fault_text.cpp
                  tests/test_systemd_notify.cpp LIBS mposd_core)
