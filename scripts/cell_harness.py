@@ -30,7 +30,7 @@ class Cell:
     def __init__(self, bin_dir, tmp, cycle_ms=12, mode="relative", seed=1,
                  training_dofs=("X", "Y", "Z", "A"), controller="predictive", extra_yaml="",
                  cellsim_args=(), telemetry=None, sensors="rsi", training_range_mm=5,
-                 robot_cycle_ms=None, signal_count=4):
+                 robot_cycle_ms=None, signal_count=4, raw_signals=(), derived_yaml=""):
         self.bin = bin_dir
         self.tmp = tmp
         self.cycle_ms = cycle_ms
@@ -47,6 +47,10 @@ class Cell:
         self.training_dofs = list(training_dofs)
         # Signals s1..sN on AK.A1..AK.AN (a fifth needs mpos-cellsim --added-sensor).
         self.signal_count = signal_count
+        # Signals measured but left out of the model (`model: false`), and derived signals
+        # (`source: derived` entries, one per line) configured after s1..sN.
+        self.raw_signals = set(raw_signals)
+        self.derived_yaml = derived_yaml
         self.controller = controller
         self.extra_yaml = extra_yaml
         self.cellsim_args = list(cellsim_args)
@@ -99,8 +103,10 @@ control: {{socket: {self.mposd_sock}}}
         for i in range(self.signal_count):
             where = (f"source: rsi, tag: AK.A{i + 1}" if self.sensors == "rsi"
                      else f"source: udp, channel: {i}")
+            raw = ", model: false" if f"s{i + 1}" in self.raw_signals else ""
             lines.append(f"  - {{name: s{i + 1}, {where}, min: 20, max: 150, timeout_ms: 50, "
-                         f"max_jump: 2}}")
+                         f"max_jump: 2{raw}}}")
+        lines += [f"  - {entry}" for entry in self.derived_yaml.splitlines() if entry.strip()]
         udp = (f"udp_stream: {{listen_address: 127.0.0.1, port: {self.udp_port}}}\n"
                if self.sensors == "udp" else "")
         return "\n".join(lines) + "\n" + udp

@@ -46,7 +46,8 @@ acquisition_hz: 250         # signal acquisition rate, Hz (default 250)
 
 signals:                    # the signals, in order; at most 64
   - name: s1
-    source: rsi             # rsi (a robot input tag), udp (the UDP signal stream) or replay (a trace)
+    source: rsi             # rsi (a robot input tag), udp (the UDP signal stream), replay (a trace),
+                            # can, camera or derived (below)
     tag: AK.A1              # rsi: one of robot.input_tags (udp: `channel: 0..63`, the value's index
                             # in the datagram; replay: `column`, the trace's signal, default the name)
     min: 20.0               # valid range, signal units; outside it the sample is invalid (default none)
@@ -56,6 +57,18 @@ signals:                    # the signals, in order; at most 64
   - {name: s2, source: rsi, tag: AK.A2, min: 20.0, max: 150.0, timeout_ms: 50}
   - {name: s3, source: rsi, tag: AK.A3, min: 20.0, max: 150.0, timeout_ms: 50}
   - {name: s4, source: rsi, tag: AK.A4, min: 20.0, max: 150.0, timeout_ms: 50}
+  # Derived signals (the paper's evaluation step, Fig. 2), computed from other signals of the same
+  # cycle in the compute thread, after every source's values (RSI tags too) are in; recorded,
+  # solved and shown like measured ones. `op`: difference (inputs [a, b]: a − b), mean (2..8
+  # inputs), line_offset / line_angle (the least-squares line value = offset + slope·position
+  # through 2..8 inputs at `positions`, mm along the line, one each and all different: its value
+  # at position 0, in the inputs' unit, or atan(slope) in degrees). Inputs are any signals, derived
+  # ones too, in any order (no cycles). Invalid whenever an input is (with that input's reason);
+  # min and max judge its value; no timeout_ms or max_jump (its inputs have theirs).
+  # `model: false` (any signal; default true): measured, recorded in the training and control
+  # traces and shown in status and telemetry, but left out of the training's solve, e.g. the raw
+  # inputs of a derived signal the model should see only through it.
+  # - {name: yaw, source: derived, op: line_angle, inputs: [s1, s4], positions: [-20, -150]}
 
 udp_stream:                 # network sensors (drivers/udp/include/mpos/udp/signal_datagram.hpp: the datagram)
   listen_address: 127.0.0.1 # (default 127.0.0.1)

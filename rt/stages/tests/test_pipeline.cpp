@@ -278,6 +278,51 @@ TEST_F(PipelineTest, ARequestTagAndAnotherHandshakeAreNotBothAllowed) {
   EXPECT_THROW(pipeline.use_handshake(io), std::invalid_argument);
 }
 
+// Two measured signals, 5 and 2, in slots 0 and 1.
+class TwoValueSource final : public SignalSource {
+ public:
+  std::string_view kind() const noexcept override { return "two"; }
+  void poll(std::int64_t now_ns, SignalFrame& frame) noexcept override {
+    for (std::size_t i = 0; i < 2; ++i) {
+      frame.values[static_cast<Eigen::Index>(i)] = i == 0 ? 5.0 : 2.0;
+      frame.sample_ns[i] = now_ns;
+      frame.state[i] = SignalState::kValid;
+    }
+  }
+  SourceCounters source_counters() const noexcept override { return {}; }
+};
+
+TEST_F(PipelineTest, DerivedSignalsAreComputedOnTheFramesComputeStepsOnAndShown) {
+  TwoValueSource two;
+  AcquisitionStage acquisition;
+  acquisition.configure(3, {});
+  acquisition.add_source(&two);
+  PipelineConfig config = small_config();
+  config.rsi.silence_cycles = 1000;
+  Pipeline pipeline(config, link_, acquisition);
+  DerivedSignals derived;
+  DerivedSignal d;
+  d.op = DerivedOp::kDifference;
+  d.slot = 2;
+  d.inputs = 2;
+  d.input = {0, 1};
+  derived.add(d);
+  pipeline.use_derived_signals(derived);
+  pipeline.start();
+  EXPECT_THROW(pipeline.use_derived_signals(derived), std::logic_error) << "only before start";
+  test::FakeController robot(true, false, config.rsi.cycle_ns, 1);
+  // Compute steps once per packet: the derived value shows once it has.
+  const bool shown = wait_until([&] {
+    link_.send(robot.next());
+    RobotOutput out;
+    link_.take_answer(out);
+    return pipeline.last_frame().valid(2);
+  });
+  pipeline.stop();
+  ASSERT_TRUE(shown);
+  EXPECT_DOUBLE_EQ(pipeline.last_frame().values[2], 3.0);
+}
+
 TEST(PipelineThreads, EachHasAName) {
   EXPECT_STREQ(to_string(PipelineThread::kRsi), "rsi");
   EXPECT_STREQ(to_string(PipelineThread::kCompute), "compute");
