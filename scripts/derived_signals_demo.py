@@ -3,6 +3,7 @@ look at the box's +Y face, 130 mm apart along X, so each alone reads a mix of Y 
 Trained four times on X, Y, Z, A, with the per-DOF R² of each solve:
 
   all_raw       s1..s4 in the model (the reference)
+  one_sensor    s4 `model: false`: one sensor on the +Y face (s1), with s2, s3
   raw_out       s1, s4 measured but `model: false`: the model has s2, s3 only
   derived       as raw_out, plus y_face (line_offset) and yaw (line_angle) fitted through s1, s4
   raw_and_derived  s1..s4 and the two derived signals, all in the model
@@ -11,7 +12,7 @@ In the linear least-squares J a derived signal that is a (nearly) linear functio
 signals adds no information: raw_and_derived can only match all_raw. A derived signal matters
 where its inputs are not model signals: raw_out against derived.
 
-    python3 scripts/derived_signals_demo.py build/bin      # prints the figures as JSON
+    python3 scripts/derived_signals_demo.py build/bin [case…]   # prints the figures as JSON
 """
 import json
 import os
@@ -29,6 +30,7 @@ DERIVED = ("{name: y_face, source: derived, op: line_offset, inputs: [s1, s4], "
            "positions: [-20, -150]}\n")
 CASES = {
     "all_raw": {},
+    "one_sensor": {"raw_signals": ("s4",)},
     "raw_out": {"raw_signals": ("s1", "s4")},
     "derived": {"raw_signals": ("s1", "s4"), "derived_yaml": DERIVED},
     "raw_and_derived": {"derived_yaml": DERIVED},
@@ -51,8 +53,10 @@ def train_case(bin_dir, name, options):
 
 def main():
     bin_dir = sys.argv[1] if len(sys.argv) > 1 else "build/bin"
+    names = sys.argv[2:] or list(CASES)
     out = {}
-    for name, options in CASES.items():
+    for name in names:
+        options = CASES[name]
         out[name] = train_case(bin_dir, name, options)
         r2 = ", ".join(f"{d} {out[name]['r2'].get(d) or float('nan'):.5f}" for d in DOFS)
         print(f"{name:16} [{', '.join(out[name]['signals'])}]: R² {r2}", file=sys.stderr)
