@@ -42,7 +42,9 @@ void ControlTrace::reset(const Model& model, const config::DaemonConfig& cfg) {
   }
   for (std::size_t slot = 0; slot < cfg.signals.size(); ++slot) {
     const std::string& name = cfg.signals[slot].name;
-    if (std::find(model.signals.begin(), model.signals.end(), name) == model.signals.end()) {
+    // `model: false` keeps a signal out of every model on purpose (a derived signal's raw input).
+    if (cfg.signals[slot].model &&
+        std::find(model.signals.begin(), model.signals.end(), name) == model.signals.end()) {
       learners_.emplace_back(name, model.dofs, ranges_);
       learner_slots_.push_back(slot);
     }

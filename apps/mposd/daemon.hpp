@@ -74,7 +74,11 @@ class Daemon {
   Trace predicted_trace(const AddedSignalEstimate& e) const;
   // Writes `trace` and the model solved from it as the active model was solved, beside the
   // training's files ("trace-<time>-<suffix>.csv", "model-…json").
-  TrainingOutcome write_model_change(Trace trace, const std::string& suffix);
+  // `added`: a signal the new model has beyond the active one's.
+  TrainingOutcome write_model_change(Trace trace, const std::string& suffix,
+                                     const std::string& added = "");
+  // The active model's solve options for a trace of it: its signals (and `added`) and DOFs.
+  SolveOptions options_for(const Trace& trace, const std::string& added) const;
   // Activates a model made without a training, if its solve is acceptable (else throws).
   void adopt_model_change(TrainingOutcome& out, const std::string& what);
   // Two or more signals invalid at once: solve J without them from the trace and swap it in.

@@ -86,7 +86,19 @@ Trace Daemon::predicted_trace(const AddedSignalEstimate& e) const {
   return with_predicted_signal(*trace_, e, seed_of(e.name), alignment);
 }
 
-TrainingOutcome Daemon::write_model_change(Trace trace, const std::string& suffix) {
+SolveOptions Daemon::options_for(const Trace& trace, const std::string& added) const {
+  SolveOptions o = solve_options_of(*model_);
+  std::vector<std::string> signals = model_->signals;
+  if (!added.empty()) {
+    signals.push_back(added);
+  }
+  o.signal_columns = signal_columns(trace, signals);  // not the trace's `model: false` ones
+  o.dof_columns = dof_columns(trace, model_->dofs);
+  return o;
+}
+
+TrainingOutcome Daemon::write_model_change(Trace trace, const std::string& suffix,
+                                           const std::string& added) {
   TrainingOutcome out;
   out.trace = std::move(trace);
   const std::filesystem::path dir(cfg_.training.directory);
@@ -96,7 +108,7 @@ TrainingOutcome Daemon::write_model_change(Trace trace, const std::string& suffi
   out.model_path = (dir / ("model-" + stamp + "-" + suffix + ".json")).string();
   write_trace(out.trace_path, out.trace);
   out.response = model_->response;  // the robot did not change
-  solve_and_write_model(out, solve_options_of(*model_), cfg_.training.min_r2);
+  solve_and_write_model(out, options_for(out.trace, added), cfg_.training.min_r2);
   return out;
 }
 
@@ -106,7 +118,8 @@ nlohmann::json Daemon::offered_weights(const std::string& signal) const {
     return nullptr;  // nothing to solve with yet
   }
   try {
-    const Solution s = solve(predicted_trace(e), solve_options_of(*model_));
+    const Trace t = predicted_trace(e);
+    const Solution s = solve(t, options_for(t, signal));
     nlohmann::json weights = nlohmann::json::object();
     const auto row = static_cast<Eigen::Index>(s.signals.size() - 1);
     for (std::size_t j = 0; j < s.dofs.size(); ++j) {
@@ -134,7 +147,7 @@ std::string Daemon::accept_added_signal(const std::string& signal) {
     if (!e.determined) {
       return "error: " + signal + " is not determined yet: " + e.verdict;
     }
-    TrainingOutcome out = write_model_change(predicted_trace(e), "with-" + signal);
+    TrainingOutcome out = write_model_change(predicted_trace(e), "with-" + signal, signal);
     const auto row = static_cast<Eigen::Index>(out.solution.signals.size() - 1);
     std::ostringstream weights;
     for (Eigen::Index j = 0; j < out.solution.jacobian.cols(); ++j) {
@@ -175,9 +188,7 @@ std::string Daemon::start_reteach(const std::string& signal) {
   }
   r.jacobian_without = without.jacobian;
   try {
-    SolveOptions options = solve_options_of(*model_);
-    options.signal_columns = signal_columns(*trace_, model_->signals);
-    options.dof_columns = dof_columns(*trace_, model_->dofs);
+    const SolveOptions options = options_for(*trace_, "");
     r.sensitivity = solve(*trace_, options).signal_figures.at(r.model_index).sensitivity;
   } catch (const std::exception& e) {
     return std::string("error: re-teaching ") + signal + ": " + e.what();
