@@ -71,6 +71,11 @@ endforeach()
 mpos_add_process_test(NAME e2e_cell_added_sensor SERIAL TIMEOUT 300
   COMMAND python3 ${e2e}/test_cell.py ${bin} added)
 
+# Issue 14, part 3: the saturating cell; a positioning started beyond s3's linear range is
+# warned of. About 25 s.
+mpos_add_process_test(NAME e2e_cell_linear_range SERIAL TIMEOUT 300
+  COMMAND python3 ${e2e}/test_cell.py ${bin} linear)
+
 # Issue 14, part 6: a part on a conveyor at 1, 10 and 100 mm/s, tracked with and without its
 # velocity fed forward. About 45 s.
 mpos_add_process_test(NAME e2e_cell_line_tracking SERIAL TIMEOUT 300

@@ -59,6 +59,11 @@ class Daemon {
   std::string start_training(bool force);
   void poll_training();
   void finish_training();
+  // Once per positioning or tracking, at its first row with every model signal valid: a warning
+  // (log and history) naming each signal outside the interval in which the training saw it
+  // linear (paper 5.2).
+  void check_linear_range(const rt::TrainingSample& row);
+  bool range_checked_ = false;
   // Hands the RT side's trace rows on: a training's to the session, the others to the control
   // trace (daemon_model_changes.cpp).
   void drain_trace_rows();

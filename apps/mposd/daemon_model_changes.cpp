@@ -11,6 +11,7 @@
 
 #include "active_model_builder.hpp"
 #include "daemon.hpp"
+#include "mpos/training/linear_range_check.hpp"
 #include "mpos/training/model_file.hpp"
 
 namespace mpos::daemon {
@@ -28,8 +29,42 @@ std::uint64_t seed_of(const std::string& name) {
 
 // Re-teaching averages the readings over this long (and at least 20 rows).
 constexpr double kReteachSeconds = 0.5;
+// A signal this far beyond its linear range (its units) is flagged: noise at an end is not.
+constexpr double kRangeMargin = 0.05;
 
 }  // namespace
+
+void Daemon::check_linear_range(const rt::TrainingSample& row) {
+  const bool moving =
+      row.loop_state == rt::LoopState::kPositioning || row.loop_state == rt::LoopState::kTracking;
+  if (!moving) {
+    range_checked_ = false;  // the next motion is checked again
+    return;
+  }
+  if (range_checked_ || !model_ || !active_ || model_->signal_linear_ranges.empty()) {
+    return;
+  }
+  // The first row of the motion with every model signal valid (just after RSI comes back, a
+  // signal may still be judged a jump).
+  Eigen::VectorXd values(static_cast<Eigen::Index>(model_->signals.size()));
+  for (std::size_t i = 0; i < model_->signals.size(); ++i) {
+    const std::size_t slot = active_->frame_index[i];
+    if (slot >= row.count || row.state[slot] != SignalState::kValid) {
+      return;
+    }
+    values[static_cast<Eigen::Index>(i)] = row.values[static_cast<Eigen::Index>(slot)];
+  }
+  range_checked_ = true;
+  std::vector<std::string> outside;
+  for (const LinearRangeViolation& v : outside_linear_range(*model_, values, kRangeMargin)) {
+    outside.push_back(describe(v));
+    std::cerr << "mposd: warning: IPOC " << row.ipoc << ": " << outside.back()
+              << "; the correction extrapolates the model there\n";
+  }
+  if (!outside.empty()) {
+    remember({{"event", "outside_linear_range"}, {"ipoc", row.ipoc}, {"signals", outside}});
+  }
+}
 
 void Daemon::drain_trace_rows() {
   rt::TrainingSample row;
@@ -40,6 +75,7 @@ void Daemon::drain_trace_rows() {
       }
     } else {
       control_trace_.add(row);
+      check_linear_range(row);
     }
   }
   if (control_trace_.reteach() && control_trace_.reteach()->state == "running" &&

@@ -93,6 +93,8 @@ controller:
   lag_ms: 16                # predictive: robot first-order lag, ms, until a training measured it (default 16)
   kp: 0.2                   # proportional: gain on Δr per cycle (paper 4.3) (default 0.2)
   max_speed_mm_s: 10.0      # the controller never commands faster, mm/s (default 10)
+  # conveyor_dofs: [X]      # tracking a moving part: its velocity is estimated and fed forward
+  #                         # along these DOFs (the conveyor's direction; default none)
   max_speed_deg_s: 1.0      # deg/s (default 1)
 
 limits:                     # safety: exceeding one stops motion with a fault; never clamped

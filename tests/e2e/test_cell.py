@@ -312,6 +312,35 @@ def added(bin_dir, tmp):
           f"after `mpos model reteach s3`: {r['replaced_with_reteach']}")
 
 
+def linear(bin_dir, tmp):
+    """Paper 5.2's linear range on the live cell: s3 saturates beyond X = +2.5 mm; the training
+    finds it, and a positioning that starts with s3 beyond it is warned of; one inside is not."""
+    cell = Cell(bin_dir, tmp, cycle_ms=12, training_dofs=("X", "Y", "Z"),
+                cellsim_args=["--cell", "saturating"])
+    cell.start()
+    try:
+        out, t = cell.train()
+        check(t.get("activated"), f"training on the saturating cell: R² {t.get('r2')}")
+        check("s3:  X -" in t.get("report", "") and "*" in t.get("report", ""),
+              "the report shows s3's linear range on X ending at a non-linearity")
+
+        def warnings(part):
+            s = cell.position(part)
+            hist = cell.status()["history"]
+            start = [h["ipoc"] for h in hist if h.get("event") == "state" and
+                     h.get("state") == "positioning"][-1]
+            return s, [w for h in hist if h.get("event") == "outside_linear_range" and
+                       h["ipoc"] >= start for w in h["signals"]]
+        s, w = warnings((-1.0, 0.5, 0.3, 0, 0, 0))
+        check(w == [], f"a part within the linear range: no warning ({w})")
+        true_error_ok(s["program"], "positioning within the linear range")
+        s, w = warnings((-4.0, 0.5, 0.3, 0, 0, 0))
+        check(bool(w) and "s3" in w[0], f"a part 4 mm off: s3 beyond its linear range ({w})")
+        true_error_ok(s["program"], "positioning from beyond the linear range")
+    finally:
+        cell.stop()
+
+
 def line(bin_dir, tmp):
     """A part entering on a conveyor at 1, 10 and 100 mm/s, tracked with its velocity fed
     forward and without, on one trained cell at 12 ms (the issue's goals: 0.01 mm at 1 mm/s,
@@ -334,7 +363,8 @@ def main():
     bin_dir, case, args = sys.argv[1], sys.argv[2], sys.argv[3:]
     with tempfile.TemporaryDirectory() as tmp:
         try:
-            {"accuracy": accuracy, "added": added, "failure": failure, "line": line, "observability": observability,
+            {"accuracy": accuracy, "added": added, "failure": failure, "line": line,
+             "linear": linear, "observability": observability,
              "telemetry": telemetry, "udp": udp}[case](
                 bin_dir, tmp, *args)
         except Exception as e:  # noqa: BLE001 - report and show the logs
