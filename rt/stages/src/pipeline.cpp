@@ -36,6 +36,15 @@ void overlay(SignalFrame& into, const SignalFrame& from, std::uint64_t mask) noe
   }
 }
 
+// What the views show before the first frame: every signal without data. SignalFrame{}'s states
+// are value-initialized to kValid, which would show zeros as valid values (seen: a status read
+// before compute's first step showed a derived signal valid at 0).
+SignalFrame no_data_frame() noexcept {
+  SignalFrame f;
+  f.state.fill(SignalState::kNoData);
+  return f;
+}
+
 }  // namespace
 
 void RsiTagSource::add_channel(Channel c) {
@@ -83,8 +92,8 @@ Pipeline::Pipeline(const PipelineConfig& config, RobotLink& link, AcquisitionSta
       compute_events_(1024),
       model_(ActiveModel{}),
       command_view_(CorrectionCommand{}),
-      frame_view_(SignalFrame{}),
-      compute_frame_view_(SignalFrame{}),
+      frame_view_(no_data_frame()),
+      compute_frame_view_(no_data_frame()),
       rsi_handshake_(config.request_tag) {}
 
 void Pipeline::use_handshake(DigitalIo& io) {
