@@ -120,14 +120,17 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   std::uint64_t tracking_from = kMaxCycles;
   rt::TrainingSample row;
   // A loaded machine can stall this robot long enough for mposd to fault the motion (its
-  // silence or period checks do their job). The heap is what this test is about: the motion is
+  // silence or period checks do their job), also near the end: the loop then runs on until
+  // the restarted tracking has run its cycles. The heap is what this test is about: the motion is
   // asked for again, a few times at most, and every such fault is printed.
   constexpr int kMaxRestarts = 5;
   int restarts = 0;
   bool restart_pending = false;  // asked again; compute has not stepped on it yet
   const std::int64_t loop_start_ns = monotonic_ns();
   for (std::uint64_t ipoc = 1;
-       ipoc <= kMaxCycles && (ipoc <= kCycles || ipoc <= tracking_from + kTrackingCycles); ++ipoc) {
+       ipoc <= kMaxCycles && (ipoc <= kCycles || ipoc <= tracking_from + kTrackingCycles ||
+                              pipeline.last_command().state != rt::LoopState::kTracking);
+       ++ipoc) {
     const rt::CorrectionCommand now = pipeline.last_command();
     restart_pending = restart_pending && now.fault != rt::FaultCode::kNone;
     if (now.fault != rt::FaultCode::kNone && !restart_pending) {
@@ -204,7 +207,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
 
   EXPECT_EQ(test::heap_counting_threads(), 3);
   EXPECT_EQ(while_tracking.trainings_done, 1U);
-  EXPECT_EQ(training_rows, 20U + 500U + 25U);  // nominal, 2 s moving at 4 ms, at rest
+  EXPECT_EQ(training_rows, 20U + 500U + 25U);    // nominal, 2 s moving at 4 ms, at rest
   EXPECT_GE(control_rows, kTrackingCycles / 2);  // tracking records the control trace
   EXPECT_GE(answered, 10'000U);
   EXPECT_GE(pipeline.link_counters().answers.load(), 10'000U);
