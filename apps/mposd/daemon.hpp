@@ -63,7 +63,6 @@ class Daemon {
   // (log and history) naming each signal outside the interval in which the training saw it
   // linear (paper 5.2).
   void check_linear_range(const rt::TrainingSample& row);
-  bool range_checked_ = false;
   // Hands the RT side's trace rows on: a training's to the session, the others to the control
   // trace (daemon_model_changes.cpp).
   void drain_trace_rows();
@@ -115,6 +114,7 @@ class Daemon {
   std::optional<ModelVariantSolution> mask_solution_;
   std::unique_ptr<TrainingSession> training_;
   ControlTrace control_trace_;
+  bool range_checked_ = false;  // this motion's start was checked against the linear ranges
   AddedSignalCriteria added_criteria_;
   std::uint64_t trainings_done_ = 0;
   std::uint64_t training_requested_at_ = 0;
