@@ -71,6 +71,11 @@ endforeach()
 mpos_add_process_test(NAME e2e_cell_added_sensor SERIAL TIMEOUT 300
   COMMAND python3 ${e2e}/test_cell.py ${bin} added)
 
+# Issue 14, part 2: a process force after positioning, with and without the one-side approach
+# (six parts each). About 20 s.
+mpos_add_process_test(NAME e2e_cell_one_side_approach SERIAL TIMEOUT 300
+  COMMAND python3 ${e2e}/test_cell.py ${bin} approach)
+
 # Issue 14, part 3: the saturating cell; a positioning started beyond s3's linear range is
 # warned of. About 25 s.
 mpos_add_process_test(NAME e2e_cell_linear_range SERIAL TIMEOUT 300

@@ -9,6 +9,7 @@ add_library(mpos_cellsim_core STATIC
   csv_log.cpp
   extra_sensor.cpp
   net_faults.cpp
+  process_force.cpp
   rob_packet.cpp
   robot_monitor.cpp
   robot_program.cpp
@@ -35,6 +36,7 @@ if(MPOS_BUILD_TESTS)
     tests/test_rob_packet.cpp
     tests/test_commands.cpp
     tests/test_net_faults.cpp
+    tests/test_process_force.cpp
     tests/test_robot_monitor.cpp
     tests/test_rsi_judge.cpp
     tests/test_can_sensor_sender.cpp

@@ -182,6 +182,11 @@ void CellLoop::close_previous(std::int64_t scheduled) {
       if (verdict == Verdict::kTaken && previous->request == 1) {
         program_.answered(judge_.flags(), previous->ipoc, previous->cycle, previous->arrival_rt_ns,
                           cell_.true_error());
+        if (program_.info().state == ProgramState::kDone && !program_.info().loaded &&
+            !config_.process_force.isZero()) {
+          cell_.press(config_.process_force);
+          program_.loaded(cell_.true_error());
+        }
       } else if (verdict == Verdict::kLateLimit) {
         stop_rsi("too many late answers");
       }

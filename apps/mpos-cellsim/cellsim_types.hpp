@@ -50,6 +50,9 @@ struct CellSimConfig {
   bool nan_as_text = false;  // a NaN sensor is sent as "nan" (else its tag is left out)
   int rt_priority = 0;       // SCHED_FIFO priority of the cycle thread; 0: normal
   MonitorLimits limits;      // the controller's own correction limits (0: not checked)
+  // The process after a positioning program ends done: a force pushes the tool along this
+  // (per DOF −1, 0, +1) across the robot's play; the program's loaded error is judged then.
+  PoseVector process_force = PoseVector::Zero();
   sim::SimulatedCellConfig cell;
 };
 
@@ -90,7 +93,10 @@ struct Counters {
 
 struct ProgramInfo {
   PoseVector true_error = PoseVector::Zero();  // when it finished
-  const char* reason = "";                     // static text: why it finished
+  // After the process force (CellSimConfig::process_force) acted on a done program.
+  PoseVector loaded_error = PoseVector::Zero();
+  bool loaded = false;
+  const char* reason = "";  // static text: why it finished
   double timeout_s = 0.0;
   std::uint64_t started_ipoc = 0;   // the first packet with request = 1
   std::uint64_t finished_ipoc = 0;  // the packet whose answer finished it

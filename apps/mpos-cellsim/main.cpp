@@ -28,6 +28,7 @@
 #include "extra_sensor.hpp"
 #include "mpos/net/control_server.hpp"
 #include "mpos/text/number_text.hpp"
+#include "process_force.hpp"
 #include "status_json.hpp"
 
 namespace {
@@ -446,6 +447,11 @@ int run(int argc, char** argv) {
   limit("--limit-rate-deg-s", cfg.limits.rate_deg_s, "The same for A/B/C, deg (0: none)");
   limit("--limit-offset-mm", cfg.limits.offset_mm, "The whole correction held, mm (0: none)");
   limit("--limit-offset-deg", cfg.limits.offset_deg, "The same for A/B/C, deg (0: none)");
+  std::string force;
+  app.add_option("--process-force", force,
+                 "After a positioning program ends done, a force pushes the tool this way across "
+                 "the play, and the program's loaded_error is judged: signed DOFs, written with "
+                 "'=' (--process-force=-X,+Z; default none)");
   app.add_option("--seed", seed, "Seed of the mechanics, repeatability and sensor noise")
       ->capture_default_str();
   app.add_option("--cell", cell_name,
@@ -508,6 +514,13 @@ int run(int argc, char** argv) {
     const std::vector<double> v = parse_numbers(part, 6, "--part");
     for (Eigen::Index d = 0; d < 6; ++d) {
       cfg.initial_part[d] = v[static_cast<std::size_t>(d)];
+    }
+  }
+  if (!force.empty()) {
+    try {
+      cfg.process_force = mpos::cellsim::process_force(force);
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError("--process-force", e.what());
     }
   }
   cfg.csv = !csv_path.empty();

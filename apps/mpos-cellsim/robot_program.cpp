@@ -96,6 +96,18 @@ void RobotProgram::answered(const Flags& flags, std::uint64_t ipoc, std::uint64_
   }
 }
 
+void RobotProgram::loaded(const PoseVector& true_error) {
+  program_.loaded_error = true_error;
+  program_.loaded = true;
+  std::array<char, 200> line{};
+  std::snprintf(line.data(), line.size(),
+                "process force: true error X %.4f Y %.4f Z %.4f mm, A %.4f B %.4f C %.4f deg, max "
+                "|XYZ| %.4f mm",
+                true_error[0], true_error[1], true_error[2], true_error[3], true_error[4],
+                true_error[5], max_translation(true_error));
+  events_.emplace_back(line.data());
+}
+
 void RobotProgram::stop_rsi(const char* why, std::uint64_t late_in_a_row, std::uint64_t ipoc,
                             std::uint64_t cycle, const PoseVector& true_error) {
   sending_ = false;
@@ -119,6 +131,7 @@ void RobotProgram::finish(ProgramState state, const char* reason, std::uint64_t 
   program_.cycles = cycle >= start_cycle_ ? cycle - start_cycle_ + 1 : 0;
   program_.seconds = seconds;
   program_.true_error = true_error;
+  program_.loaded = false;
   program_.finished = true;
   request_ = 0;
   const PoseVector& e = program_.true_error;

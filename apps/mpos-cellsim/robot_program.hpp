@@ -37,6 +37,8 @@ class RobotProgram {
   // `arrival_rt_ns`: a done or fault flag finishes the program.
   void answered(const Flags& flags, std::uint64_t ipoc, std::uint64_t cycle,
                 std::int64_t arrival_rt_ns, const PoseVector& true_error);
+  // The process force acted on the tool of a program that ended done: its error now.
+  void loaded(const PoseVector& true_error);
   // RSI stopped for `why` (static text) after `late_in_a_row` late packets: a running program
   // fails.
   void stop_rsi(const char* why, std::uint64_t late_in_a_row, std::uint64_t ipoc,

@@ -135,12 +135,17 @@ nlohmann::ordered_json status_json(const Snapshot& s, const std::vector<std::str
     program["seconds"] = p.seconds;
     program["true_error"] = pose(p.true_error);
     program["true_error_max_mm"] = max_translation(p.true_error);
+    program["loaded_error"] = p.loaded ? pose(p.loaded_error) : Json(nullptr);
+    program["loaded_error_max_mm"] =
+        p.loaded ? Json(max_translation(p.loaded_error)) : Json(nullptr);
   } else {
     program["finished_ipoc"] = nullptr;
     program["cycles"] = nullptr;
     program["seconds"] = nullptr;
     program["true_error"] = nullptr;
     program["true_error_max_mm"] = nullptr;
+    program["loaded_error"] = nullptr;
+    program["loaded_error_max_mm"] = nullptr;
   }
   j["program"] = program;
   return j;

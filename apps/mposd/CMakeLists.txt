@@ -42,7 +42,7 @@ if(MPOS_BUILD_TESTS)
                  tests/test_derived_signal_config.cpp
                  tests/test_handshake_config_reader.cpp tests/test_control_socket.cpp
                  tests/test_log_throttle.cpp tests/test_fault_text.cpp
-                 tests/test_systemd_notify.cpp LIBS mposd_core)
+                 tests/test_systemd_notify.cpp tests/test_loop_params.cpp LIBS mposd_core)
   # Some cases run mposd itself, as a user does.
   target_compile_definitions(mposd_tests PRIVATE MPOS_MPOSD="$<TARGET_FILE:mposd>")
   add_dependencies(mposd_tests mposd)

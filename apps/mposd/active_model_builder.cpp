@@ -18,6 +18,23 @@ void fill_variant(rt::ModelVariant& v, const ModelVariantSolution& s) {
   }
 }
 
+// The one-side approach on the DOFs the model controls (a side on any other DOF would wait
+// for a far point Δr never shows). The overshoot must take up the play: at least twice what
+// the training measured.
+void set_approach(const config::ControllerConfig& c, const Model* model, rt::LoopParams& p) {
+  for (const auto& [dof, side] : c.approach) {
+    if (model == nullptr ||
+        std::find(model->dofs.begin(), model->dofs.end(), dof) == model->dofs.end()) {
+      continue;
+    }
+    const auto d = static_cast<Eigen::Index>(dof);
+    const double configured =
+        is_rotational(dof) ? c.approach_overshoot_deg : c.approach_overshoot_mm;
+    p.approach_side[static_cast<std::size_t>(d)] = static_cast<std::int8_t>(side);
+    p.approach_overshoot[d] = std::max(configured, 2.0 * p.backlash[d]);
+  }
+}
+
 }  // namespace
 
 rt::LoopParams loop_params(const config::DaemonConfig& cfg, const Model* model) {
@@ -42,6 +59,7 @@ rt::LoopParams loop_params(const config::DaemonConfig& cfg, const Model* model) 
       p.backlash[static_cast<Eigen::Index>(a.dofs[j])] = a.backlash[static_cast<Eigen::Index>(j)];
     }
   }
+  set_approach(cfg.controller, model, p);
   for (const Dof d : cfg.controller.conveyor_dofs) {
     p.conveyor_mask = static_cast<std::uint8_t>(p.conveyor_mask | (1U << static_cast<unsigned>(d)));
   }

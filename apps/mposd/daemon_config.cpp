@@ -187,6 +187,7 @@ void check_reply(const MapReader& r, const RobotConfig& robot) {
 }
 
 std::vector<Dof> read_dof_list(const MapReader& r, const char* key);
+std::vector<std::pair<Dof, int>> read_approach(const MapReader& r);
 
 void read_robot(const MapReader& top, RobotConfig& robot) {
   if (!top.has("robot")) {
@@ -230,6 +231,28 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
     r.fail_key("request_tag", shown(robot.request_tag) + " is not one of robot.input_tags");
   }
   r.optional("holdon", robot.holdon);
+}
+
+// `approach: [+X, -Z]`: each DOF at most once, with the sign of its last motion.
+std::vector<std::pair<Dof, int>> read_approach(const MapReader& r) {
+  std::vector<std::pair<Dof, int>> out;
+  for (const std::string& item : read_string_list(r, "approach")) {
+    const auto d = item.size() >= 2 && (item[0] == '+' || item[0] == '-')
+                       ? dof_from_name(item.substr(1))
+                       : std::nullopt;
+    if (!d) {
+      r.fail_key("approach",
+                 "'" + item + "' is not a DOF with the sign of its last motion (+X, -X, … +C, -C)");
+    }
+    for (const auto& [dof, side] : out) {
+      if (dof == *d) {
+        r.fail_key("approach",
+                   "'" + item + "': " + std::string(dof_name(dof)) + " is listed twice");
+      }
+    }
+    out.emplace_back(*d, item[0] == '+' ? 1 : -1);
+  }
+  return out;
 }
 
 std::vector<Dof> read_dof_list(const MapReader& r, const char* key) {
@@ -603,9 +626,10 @@ DaemonConfig load_daemon_config(const std::string& file) {
   read_udp_stream(top, cfg);
   top.optional("model", cfg.model);
   if (top.has("controller")) {
-    const MapReader r(top.child("controller"), file, "controller",
-                      {"kind", "kp", "gain", "delay_cycles", "lag_ms", "max_speed_mm_s",
-                       "max_speed_deg_s", "conveyor_dofs"});
+    const MapReader r(
+        top.child("controller"), file, "controller",
+        {"kind", "kp", "gain", "delay_cycles", "lag_ms", "max_speed_mm_s", "max_speed_deg_s",
+         "conveyor_dofs", "approach", "approach_overshoot_mm", "approach_overshoot_deg"});
     cfg.controller.kind = r.choice("kind", {"predictive", "proportional"}, 0) == 0
                               ? ControllerKind::kPredictive
                               : ControllerKind::kProportional;
@@ -618,6 +642,11 @@ DaemonConfig load_daemon_config(const std::string& file) {
     if (r.has("conveyor_dofs")) {
       cfg.controller.conveyor_dofs = read_dof_list(r, "conveyor_dofs");
     }
+    if (r.has("approach")) {
+      cfg.controller.approach = read_approach(r);
+    }
+    r.optional("approach_overshoot_mm", cfg.controller.approach_overshoot_mm, 0.01, 5.0);
+    r.optional("approach_overshoot_deg", cfg.controller.approach_overshoot_deg, 0.001, 0.5);
   }
   if (top.has("limits")) {
     const MapReader r(top.child("limits"), file, "limits",
@@ -661,6 +690,15 @@ DaemonConfig load_daemon_config(const std::string& file) {
     top.fail_key("controller",
                  "the controller's speed exceeds limits.max_rate_*: normal motion "
                  "would trip the safety limit");
+  }
+  // The far point of a one-side approach adds to the correction: it must leave room for the
+  // part's own offset.
+  if (!cfg.controller.approach.empty() &&
+      (cfg.controller.approach_overshoot_mm > cfg.limits.max_offset_mm / 4.0 ||
+       cfg.controller.approach_overshoot_deg > cfg.limits.max_offset_deg / 4.0)) {
+    top.fail_key("controller",
+                 "approach_overshoot_mm/_deg exceed a quarter of limits.max_offset_mm/_deg: the "
+                 "approach's far point would leave too little of the offset range for the part");
   }
   if (top.has("control")) {
     const MapReader r(top.child("control"), file, "control", {"socket", "mode"});

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mpos/gpiod/gpio_handshake.hpp"
@@ -143,6 +144,13 @@ struct ControllerConfig {
   // The DOFs a tracked part moves along (a conveyor's direction): `mpos track` feeds the part's
   // velocity forward on these only. Empty: nothing is fed forward.
   std::vector<Dof> conveyor_dofs;
+  // One-side approach of positioning (rt/…/one_side_approach.hpp): per listed DOF the direction
+  // its last motion goes in (+1 or −1), so the robot's play is taken up on the same flank every
+  // time; and how far past the target that last leg starts (at least twice the play the
+  // training measured is used). Empty: positioning ends from wherever the part lay.
+  std::vector<std::pair<Dof, int>> approach;
+  double approach_overshoot_mm = 0.3;
+  double approach_overshoot_deg = 0.03;
 };
 
 // Safety limits, checked after the controller: a violation stops motion and raises a fault.

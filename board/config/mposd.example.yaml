@@ -95,6 +95,11 @@ controller:
   max_speed_mm_s: 10.0      # the controller never commands faster, mm/s (default 10)
   # conveyor_dofs: [X]      # tracking a moving part: its velocity is estimated and fed forward
   #                         # along these DOFs (the conveyor's direction; default none)
+  # approach: [+X, -Z]      # positioning ends with a motion in these directions, from past the
+  #                         # target, so the gear play is taken up on one flank: give the
+  #                         # direction the following process pushes in (default none)
+  # approach_overshoot_mm: 0.3   # how far past the target the last leg starts; at least twice
+  # approach_overshoot_deg: 0.03 # the play the training measured is used (default 0.3, 0.03)
   max_speed_deg_s: 1.0      # deg/s (default 1)
 
 limits:                     # safety: exceeding one stops motion with a fault; never clamped

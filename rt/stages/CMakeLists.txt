@@ -8,6 +8,7 @@ add_library(mpos_rt_stages
   src/correction.cpp
   src/derived_signals.cpp
   src/loop_hooks.cpp
+  src/one_side_approach.cpp
   src/packet_period.cpp
   src/pipeline.cpp
   src/robot_books.cpp
@@ -22,13 +23,15 @@ if(MPOS_BUILD_TESTS)
     tests/test_compute_stage.cpp
     tests/test_controller.cpp
     tests/test_derived_signals.cpp
+    tests/test_one_side_approach.cpp
     tests/test_pipeline.cpp
     tests/test_rsi_answer.cpp
     tests/test_rsi_session.cpp
     LIBS mpos_rt_stages)
   # Counts heap calls; it replaces malloc, so not under the sanitizers.
   if(MPOS_HEAP_COUNTING)
-    mpos_add_gtest(rt_derived_no_heap_tests tests/test_derived_signals_no_heap.cpp
+    mpos_add_gtest(rt_stages_no_heap_tests tests/test_derived_signals_no_heap.cpp
+                   tests/test_compute_stage_no_heap.cpp
                    LIBS mpos_rt_stages mpos_test_heap_counter)
   endif()
 endif()

@@ -27,6 +27,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"
 from cell_harness import Cell  # noqa: E402
 import added_sensor  # noqa: E402
 import line_tracking  # noqa: E402
+import one_side_approach  # noqa: E402
 
 MAX_STEP_MM = 0.5  # mposd's default limits.max_step_mm
 MAX_STEP_DEG = 0.05
@@ -359,11 +360,31 @@ def line(bin_dir, tmp):
               f"{speed} mm/s without: X lags {plain['steady_mean_x_mm']:+.4f} mm")
 
 
+def approach(bin_dir, tmp):
+    """Issue 14, part 2: a process force (-X, +Y, -Z) after each positioning pushes the tool
+    across the robot's 0.15 mm play unless its last motion went against the force. The same six
+    parts without the one-side approach and with it ([+X, -Y, +Z]), in this run."""
+    r = one_side_approach.run(bin_dir, tmp, runs=6, log=print)
+    without, with_ = r["without_summary"], r["with_summary"]
+    check(without["done"] == without["runs"] and with_["done"] == with_["runs"],
+          f"every positioning done: {without['done']}/{without['runs']} without, "
+          f"{with_['done']}/{with_['runs']} with")
+    check(without.get("true_error_max_mm", 1.0) < 0.02 and with_.get("true_error_max_mm", 1.0) < 0.02,
+          f"both place the tool: true error max {without.get('true_error_max_mm')} without, "
+          f"{with_.get('true_error_max_mm')} mm with")
+    check(without.get("loaded_error_max_mm", 0.0) > 0.1,
+          f"without: the force moves a tool that came its way by the play "
+          f"({without.get('loaded_error_max_mm')} mm)")
+    check(with_.get("loaded_error_max_mm", 1.0) < 0.03,
+          f"with: under the force the tool stays ({with_.get('loaded_error_max_mm')} mm)")
+
+
 def main():
     bin_dir, case, args = sys.argv[1], sys.argv[2], sys.argv[3:]
     with tempfile.TemporaryDirectory() as tmp:
         try:
-            {"accuracy": accuracy, "added": added, "failure": failure, "line": line,
+            {"accuracy": accuracy, "added": added, "approach": approach, "failure": failure,
+             "line": line,
              "linear": linear, "observability": observability,
              "telemetry": telemetry, "udp": udp}[case](
                 bin_dir, tmp, *args)

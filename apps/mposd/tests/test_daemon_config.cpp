@@ -137,6 +137,25 @@ TEST_F(DaemonConfigTest, RejectsAControllerFasterThanTheSafetyLimit) {
   expect_error("controller:\n  max_speed_mm_s: 100\n", 2, "exceeds limits.max_step_mm");
 }
 
+TEST_F(DaemonConfigTest, ReadsTheOneSideApproach) {
+  const DaemonConfig c =
+      load(control() + "controller:\n  approach: [+X, -Z, +A]\n  approach_overshoot_mm: 0.5\n");
+  ASSERT_EQ(c.controller.approach.size(), 3U);
+  EXPECT_EQ(c.controller.approach[0], std::make_pair(Dof::X, 1));
+  EXPECT_EQ(c.controller.approach[1], std::make_pair(Dof::Z, -1));
+  EXPECT_EQ(c.controller.approach[2], std::make_pair(Dof::A, 1));
+  EXPECT_DOUBLE_EQ(c.controller.approach_overshoot_mm, 0.5);
+  EXPECT_DOUBLE_EQ(c.controller.approach_overshoot_deg, 0.03);  // the default
+  EXPECT_TRUE(load(control()).controller.approach.empty());
+  expect_error("controller:\n  approach: [X]\n", 2, "'X' is not a DOF with the sign");
+  expect_error("controller:\n  approach: [+Q]\n", 2, "'+Q' is not a DOF");
+  expect_error("controller:\n  approach: [+X, -X]\n", 2, "X is listed twice");
+  expect_error("controller:\n  approach_overshoot_mm: 0\n", 2, "approach_overshoot_mm");
+  // The far point must leave room in the offset limit for the part's own offset.
+  expect_error("controller:\n  approach: [+X]\n  approach_overshoot_mm: 3\n", 2,
+               "a quarter of limits.max_offset_mm");
+}
+
 TEST_F(DaemonConfigTest, ChecksTheTrainingAndPositioningKeys) {
   expect_error("robot:\n  input_tags: [AK.A1]\n  request_tag: In.i1\n", 3, "not one of");
   expect_error("training:\n  dofs: [X, B]\n", 2, "robot.dofs does not drive");

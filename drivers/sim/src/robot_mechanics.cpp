@@ -21,4 +21,16 @@ PoseVector RobotMechanics::step(const PoseVector& commanded) {
   return actual;
 }
 
+PoseVector RobotMechanics::press(const PoseVector& push, const PoseVector& commanded) {
+  PoseVector moved = PoseVector::Zero();
+  for (Eigen::Index d = 0; d < 6; ++d) {
+    if (push[d] != 0.0) {
+      const double pressed = commanded[d] + (push[d] > 0.0 ? 0.5 : -0.5) * config_.backlash[d];
+      moved[d] = pressed - engaged_[d];
+      engaged_[d] = pressed;
+    }
+  }
+  return moved;
+}
+
 }  // namespace mpos::sim

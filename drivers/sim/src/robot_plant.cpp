@@ -93,4 +93,11 @@ void RobotPlant::step(const PoseVector& correction_total, double dt) {
   tool_ = mechanics_.step(reported_pose()) + repeat_error_;
 }
 
+void RobotPlant::press(const PoseVector& push) {
+  if (!push.allFinite()) {
+    throw std::invalid_argument("robot plant: the process force's direction must be finite");
+  }
+  tool_ += mechanics_.press(push, reported_pose());
+}
+
 }  // namespace mpos::sim

@@ -26,6 +26,25 @@ TEST(RobotMechanics, BacklashLagsByHalfThePlayAndShowsOnReversal) {
   EXPECT_DOUBLE_EQ(robot.step(cmd)[1], 0.0);    // other DOFs untouched
 }
 
+// A force after positioning moves the tool across the play only when the last motion went
+// with it: a tool that came up (+X) rests on the flank a downward force presses it against.
+TEST(RobotMechanics, AProcessForceMovesTheToolOnlyWhenTheLastMotionWentItsWay) {
+  PoseVector down = PoseVector::Zero();
+  down[0] = -1.0;
+  PoseVector cmd = PoseVector::Zero();
+  RobotMechanics came_up(quiet(), PoseVector::Zero(), 1);
+  cmd[0] = 1.0;
+  came_up.step(cmd);
+  EXPECT_DOUBLE_EQ(came_up.press(down, cmd)[0], 0.0);
+  EXPECT_DOUBLE_EQ(came_up.step(cmd)[0], 1.0 - 0.075);  // and it stays there
+  RobotMechanics came_down(quiet(), PoseVector::Zero(), 1);
+  cmd[0] = -1.0;
+  came_down.step(cmd);
+  EXPECT_DOUBLE_EQ(came_down.press(down, cmd)[0], -0.15);  // the whole play
+  EXPECT_DOUBLE_EQ(came_down.step(cmd)[0], -1.0 - 0.075);
+  EXPECT_DOUBLE_EQ(came_down.step(cmd)[1], 0.0);  // a DOF without force: untouched
+}
+
 TEST(RobotMechanics, JitterIsSeededAndSmall) {
   RobotMechanics a(MechanicsConfig{}, PoseVector::Zero(), 42);
   RobotMechanics b(MechanicsConfig{}, PoseVector::Zero(), 42);

@@ -55,6 +55,7 @@ void ComputeStage::link_reset(std::uint64_t link_session, bool robot_lost,
   cmd_.robot_applied = applied;
   link_.applied = applied;
   controller_.reset();
+  approach_.reset();
   // Motion cannot go on across a lost robot or a restarted RSI session; a first connection
   // keeps what was requested before it.
   if (moving(cmd_.state) && (robot_lost || restart)) {
@@ -90,6 +91,7 @@ void ComputeStage::start(const ControlRequest& r, std::int64_t now_ns) noexcept 
   awaiting_signals_ = true;
   seen_valid_ = 0;
   controller_.reset();
+  approach_.reset();
   if (kind == LoopRequest::kTrain) {
     plan_ = plan;
     training_base_ = cmd_.offset;
@@ -376,8 +378,14 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
     fault(FaultCode::kNotFinite, 0);
     return cmd_;
   }
+  PoseVector aimed = cmd_.delta_r;
   if (cmd_.state == LoopState::kPositioning) {
-    if (converged(model)) {
+    // The stop criterion judges Δr itself; while the approach still goes to its far point, a
+    // deviation that happens to be within tolerance does not end the motion.
+    aimed -= approach_.aim(cmd_.delta_r, p);
+    cmd_.approaches = approach_.approaches();
+    const bool converged_now = converged(model);  // keeps the hold time's window current
+    if (!approach_.pending() && converged_now) {
       cmd_.state = LoopState::kDone;
       return cmd_;
     }
@@ -386,7 +394,7 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
       return cmd_;
     }
   }
-  apply(controller_.increment(cmd_.delta_r, cmd_.offset, p,
+  apply(controller_.increment(aimed, cmd_.offset, p,
                               cmd_.state == LoopState::kTracking && feed_forward_),
         p, now_ns);
   return cmd_;

@@ -76,7 +76,7 @@ void Controller::estimate_velocity(const PoseVector& target, double cycle_s,
   }
   const PoseVector slope_se = (scatter / ((kN - 2.0) * den)).cwiseSqrt();
   for (Eigen::Index d = 0; d < velocity_.size(); ++d) {
-    const bool conveyor = ((dofs >> static_cast<unsigned>(d)) & 1U) != 0;
+    const bool conveyor = ((static_cast<unsigned>(dofs) >> static_cast<unsigned>(d)) & 1U) != 0;
     velocity_[d] =
         conveyor && std::abs(slope[d]) > kSignificance * slope_se[d] ? slope[d] / cycle_s : 0.0;
   }

@@ -109,6 +109,35 @@ TEST(ComputeStage, PositioningStopsAfterTheHoldTime) {
   EXPECT_EQ(step_at(c, m, frame(10.005, 20.0, 30.0), t).state, LoopState::kDone);
 }
 
+// With a one-side approach on X (last motion +X, 0.3 mm past), a part already within tolerance
+// is not done at once: the tool goes below the target first and comes up to it.
+TEST(ComputeStage, AOneSideApproachVisitsItsFarPointBeforeItIsDone) {
+  ActiveModel m = xyz_model();
+  m.params.approach_side[0] = 1;
+  m.params.approach_overshoot[0] = 0.3;
+  ComputeStage c;
+  c.request(LoopRequest::kPosition);
+  double lowest = 0.0;
+  double lowest_then_highest = -1.0;  // the offset's rise after its lowest point
+  std::int64_t t = 0;
+  // The tool follows the offset at once; the part is 0.004 mm off, within tolerance.
+  for (int i = 0; i < 400 && c.last().state != LoopState::kDone; ++i, t += 12 * kMs) {
+    const double x = c.last().offset[0];
+    if (x < lowest) {
+      lowest = x;
+      lowest_then_highest = x;
+    }
+    lowest_then_highest = std::max(lowest_then_highest, x);
+    EXPECT_GE(x, lowest_then_highest - 1e-12) << "the last leg went back down at " << i;
+    step_at(c, m, frame(10.004 + x, 20.0, 30.0), t);
+    ASSERT_NE(c.last().state, LoopState::kFault);
+  }
+  EXPECT_EQ(c.last().state, LoopState::kDone);
+  EXPECT_LT(lowest, -0.004 - 0.75 * 0.3);
+  EXPECT_NEAR(c.last().offset[0], -0.004, 0.01);
+  EXPECT_EQ(c.last().approaches, 1);
+}
+
 TEST(ComputeStage, AMotionSweepingThroughZeroDoesNotStopItThoughItsMeanIsZero) {
   ActiveModel m = xyz_model();
   m.params.kp = 1e-6;  // Δr is what the frames say

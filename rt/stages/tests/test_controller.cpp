@@ -3,34 +3,11 @@
 #include <cmath>
 #include <deque>
 
+#include "delayed_robot.hpp"
 #include "mpos/rt/controller.hpp"
 
 namespace mpos::rt {
 namespace {
-
-// A robot that answers a correction `delay` cycles late and through a first-order lag, and a
-// part 1 mm off in X: Δr is where the robot is plus the part's error.
-struct DelayedRobot {
-  int delay;
-  double lag_s;
-  double cycle_s;
-  std::deque<PoseVector> in_flight;
-  PoseVector position = PoseVector::Zero();
-  PoseVector play = PoseVector::Zero();  // gear backlash, full width: the tool follows beyond it
-  PoseVector tool = PoseVector::Zero();
-
-  PoseVector measure(const PoseVector& error) const { return error + tool; }
-  void command(const PoseVector& offset) {
-    in_flight.push_back(offset);
-    const PoseVector arriving =
-        static_cast<int>(in_flight.size()) > delay ? in_flight.front() : PoseVector::Zero().eval();
-    if (static_cast<int>(in_flight.size()) > delay) {
-      in_flight.pop_front();
-    }
-    position += (1.0 - std::exp(-cycle_s / lag_s)) * (arriving - position);
-    tool = tool.cwiseMax(position - play / 2.0).cwiseMin(position + play / 2.0);
-  }
-};
 
 struct Outcome {
   int cycles_to_converge = -1;  // first cycle from which |Δr| stays below 0.01 mm

@@ -29,6 +29,11 @@ class RobotMechanics {
   // Advances to a new commanded pose and returns the actual tool pose.
   PoseVector step(const PoseVector& commanded);
 
+  // A process force after positioning pushes the tool along `push` (per DOF −1, 0 or +1), with
+  // the arm held at `commanded`: across the play to the flank it presses the tool against.
+  // Returns how far the tool moved; it stays there (friction) until the drive moves it again.
+  PoseVector press(const PoseVector& push, const PoseVector& commanded);
+
  private:
   MechanicsConfig config_;
   PoseVector engaged_;  // the position the play leaves the tool at, per DOF

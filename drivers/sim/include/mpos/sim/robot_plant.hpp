@@ -45,6 +45,9 @@ class RobotPlant {
   // now. Throws std::invalid_argument for dt <= 0 or a non-finite correction.
   void step(const PoseVector& correction_total, double dt);
 
+  // A process force pushes the tool along `push` (RobotMechanics::press) while the arm holds.
+  void press(const PoseVector& push);
+
   // What <RIst> reports: program pose + the delayed, lagged correction.
   PoseVector reported_pose() const { return program_ + applied_; }
   // Where the tool really is: reported + backlash play + jitter + repeatability error.

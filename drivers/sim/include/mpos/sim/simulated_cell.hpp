@@ -58,6 +58,9 @@ class SimulatedCell {
   // Until taught, the reference is the nominal tool pose.
   void teach();
   void step(const PoseVector& correction_total, double dt);
+  // The process after positioning: a force pushes the tool along `push` (per DOF −1, 0, +1)
+  // across the robot's play (RobotPlant::press).
+  void press(const PoseVector& push) { plant_.press(push); }
 
   PoseVector reported_pose() const { return plant_.reported_pose(); }
   PoseVector tool_pose() const { return plant_.tool_pose(); }

@@ -33,6 +33,11 @@ struct LoopParams {
   // The robot's play per DOF (full width, mm and deg; from the training's trace alignment): the
   // tool follows a reversing command only once it is taken up.
   PoseVector backlash = PoseVector::Zero();
+  // The one-side approach of positioning (one_side_approach.hpp): per DOF +1 or −1, the
+  // direction its last motion goes in (0: none), and how far past the target that last leg
+  // starts (mm, deg; more than the play).
+  std::array<std::int8_t, 6> approach_side{};
+  PoseVector approach_overshoot = PoseVector::Zero();
   double max_speed_mm_s = 10.0;  // the controller's own limit (normal motion)
   double max_speed_deg_s = 1.0;
   double max_step_mm = 0.5;  // safety limits: exceeding one is a fault

@@ -13,6 +13,7 @@
 #include "mpos/rt/active_model.hpp"
 #include "mpos/rt/controller.hpp"
 #include "mpos/rt/correction.hpp"
+#include "mpos/rt/one_side_approach.hpp"
 #include "mpos/rt/window_sum.hpp"
 
 namespace mpos::rt {
@@ -113,6 +114,7 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
 
   CorrectionCommand cmd_;
   Controller controller_;
+  OneSideApproach approach_;  // of the current positioning
   bool feed_forward_ = true;  // of the current tracking
   bool pending_ = false;
   ControlRequest pending_request_;

@@ -69,6 +69,7 @@ struct CorrectionCommand {
   std::uint64_t ipoc = 0;             // of the newest robot packet when this was computed
   std::uint64_t trainings_done = 0;   // completed training motions since start
   std::uint32_t training_cycles = 0;  // cycles of the current or last training
+  std::uint8_t approaches = 0;        // far points the one-side approach visited, this positioning
   std::int64_t made_ns = 0;           // CLOCK_MONOTONIC when the compute stage made it
   // Δs of the model's signals (row order of J) and their states, for telemetry.
   std::uint32_t signals = 0;
