@@ -30,7 +30,8 @@ class Cell:
     def __init__(self, bin_dir, tmp, cycle_ms=12, mode="relative", seed=1,
                  training_dofs=("X", "Y", "Z", "A"), controller="predictive", extra_yaml="",
                  cellsim_args=(), telemetry=None, sensors="rsi", training_range_mm=5,
-                 robot_cycle_ms=None, signal_count=4, raw_signals=(), derived_yaml=""):
+                 robot_cycle_ms=None, signal_count=4, raw_signals=(), derived_yaml="",
+                 extra_tags=()):
         self.bin = bin_dir
         self.tmp = tmp
         self.cycle_ms = cycle_ms
@@ -47,10 +48,12 @@ class Cell:
         self.training_dofs = list(training_dofs)
         # Signals s1..sN on AK.A1..AK.AN (a fifth needs mpos-cellsim --added-sensor).
         self.signal_count = signal_count
-        # Signals measured but left out of the model (`model: false`), and derived signals
-        # (`source: derived` entries, one per line) configured after s1..sN.
+        # Signals measured but left out of the model (`model: false`), and more signals
+        # configured after s1..sN (derived ones, an encoder; entries one per line), with the
+        # RSI tags they read (`extra_tags`, after AK.A1..AK.AN).
         self.raw_signals = set(raw_signals)
         self.derived_yaml = derived_yaml
+        self.extra_tags = list(extra_tags)
         self.controller = controller
         self.extra_yaml = extra_yaml
         self.cellsim_args = list(cellsim_args)
@@ -79,7 +82,7 @@ robot:
   correction_mode: {self.mode}
   holdon: {"true" if self.mode == "absolute" else "false"}
   dofs: [{dofs}]
-  input_tags: [{", ".join(f"AK.A{i + 1}" for i in range(self.signal_count))}, In.i1]
+  input_tags: [{", ".join([f"AK.A{i + 1}" for i in range(self.signal_count)] + self.extra_tags)}, In.i1]
   status_tag: DiO
   done_tag: Out.o1
   fault_tag: Out.o2

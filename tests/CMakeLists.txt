@@ -81,8 +81,8 @@ mpos_add_process_test(NAME e2e_cell_one_side_approach SERIAL TIMEOUT 300
 mpos_add_process_test(NAME e2e_cell_linear_range SERIAL TIMEOUT 300
   COMMAND python3 ${e2e}/test_cell.py ${bin} linear)
 
-# Issue 14, part 6: a part on a conveyor at 1, 10 and 100 mm/s, tracked with and without its
-# velocity fed forward. About 45 s.
+# Issue 14, part 6: a part on a conveyor at 1, 10 and 100 mm/s, tracked with the conveyor
+# encoder's velocity fed forward, with the loop's estimate, and without. About 60 s.
 mpos_add_process_test(NAME e2e_cell_line_tracking SERIAL TIMEOUT 300
   COMMAND python3 ${e2e}/test_cell.py ${bin} line)
 

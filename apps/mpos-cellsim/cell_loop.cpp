@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -30,6 +31,18 @@ void sleep_until(std::int64_t t_ns) {
   }
 }
 
+// The tags of <Rob> besides the request tag: the sensors', then a conveyor encoder's.
+std::vector<std::string> rsi_tags(const CellSimConfig& c) {
+  if (c.sensors != SensorTransport::kRsi) {
+    return {};
+  }
+  std::vector<std::string> tags = c.sensor_tags;
+  if (!c.encoder_tag.empty()) {
+    tags.push_back(c.encoder_tag);
+  }
+  return tags;
+}
+
 }  // namespace
 
 CellLoop::CellLoop(const CellSimConfig& config)
@@ -37,14 +50,13 @@ CellLoop::CellLoop(const CellSimConfig& config)
       cell_(config.cell),
       cycle_ns_(static_cast<std::int64_t>(config.cycle_ms) * 1'000'000),
       dt_(static_cast<double>(config.cycle_ms) / 1000.0),
-      writer_(config.sensors == SensorTransport::kRsi
-                  ? std::span<const std::string>(config.sensor_tags)
-                  : std::span<const std::string>(),
-              config.request_tag),
+      rsi_tags_(rsi_tags(config_)),
+      writer_(rsi_tags_, config.request_tag),
       judge_(config_, counters_, events_out_),
       program_(config_, events_out_),
       network_(config_, writer_, counters_),
-      sensors_(config_, cell_, counters_) {
+      sensors_(config_, cell_, counters_),
+      rsi_values_(rsi_tags_.size(), 0.0) {
   for (const sim::DistanceSensor& s : config_.cell.geometry.sensors) {
     sensor_names_.push_back(s.name);
   }
@@ -164,6 +176,7 @@ void CellLoop::cycle(std::int64_t scheduled) {
   }
   if (!conveyor_.isZero()) {
     cell_.set_part_offset(cell_.part_offset() + conveyor_ * dt_);
+    encoder_mm_ += conveyor_[0] * dt_;
   }
   cell_.step(judge_.held(), dt_);
   sensors_.sample_for_rsi();
@@ -314,6 +327,11 @@ void CellLoop::send_packet(std::int64_t scheduled) {
   v.rsol = cell_.plant().program_pose();
   v.delay = judge_.delay();
   v.sensors = sensors_.rsi_values();
+  if (!config_.encoder_tag.empty()) {
+    std::copy(v.sensors.begin(), v.sensors.end(), rsi_values_.begin());
+    rsi_values_.back() = std::round(encoder_mm_ * 100.0) / 100.0;  // 0.01 mm steps
+    v.sensors = rsi_values_;
+  }
   v.request = program_.request();
   v.nan_as_text = config_.nan_as_text;
   std::array<char, kMaxRobBytes> buf{};

@@ -97,6 +97,7 @@ class CellLoop {
   double dt_;
   std::vector<std::string> events_out_;  // cycle: the pieces log here
   Counters counters_;                    // cycle: the pieces count here
+  std::vector<std::string> rsi_tags_;    // kRsi: the sensor tags, then the encoder's
   RobPacketWriter writer_;
   RsiJudge judge_;        // cycle
   RobotProgram program_;  // cycle
@@ -104,6 +105,8 @@ class CellLoop {
   SensorSender sensors_;  // cycle
 
   // Cycle-thread state.
+  std::vector<double> rsi_values_;  // the values for rsi_tags_ (with an encoder)
+  double encoder_mm_ = 0.0;         // the conveyor's travel along X since start
   std::array<std::uint64_t, kMaxCellSensors> fault_since_{};
   std::uint64_t cycle_count_ = 0;  // cycles run so far
   std::uint64_t ipoc_ = 0;         // of the current cycle

@@ -25,6 +25,9 @@ const CellSimConfig& checked(const CellSimConfig& c) {
     bad("--sensor-tags lists " + std::to_string(c.sensor_tags.size()) + " tags for " +
         std::to_string(n) + " sensors (one each, in order)");
   }
+  if (!c.encoder_tag.empty() && c.sensors != SensorTransport::kRsi) {
+    bad("--conveyor-encoder rides in <Rob>: it needs --sensors rsi");
+  }
   if (c.sensors != SensorTransport::kRsi && !(c.sensor_hz > 0.0 && c.sensor_hz <= 10000.0)) {
     bad("--sensor-hz must be within (0, 10000]");
   }

@@ -41,6 +41,9 @@ struct CellSimConfig {
   std::uint32_t can_base_id = 0x180;     // kCan: sensor i sends standard id base + i
   bool can_fd = false;                   // kCan: CAN FD frames (the interface needs mtu 72)
   std::string request_tag;               // written in <Rob>; empty: none
+  // kRsi: a conveyor encoder's tag after the sensor tags, reading the conveyor's travel along
+  // X in mm (0.01 mm steps) since start; empty: none.
+  std::string encoder_tag;
   std::string status_tag;                // read from <Sen>; empty: not expected
   std::string done_tag;
   std::string fault_tag;

@@ -447,6 +447,9 @@ int run(int argc, char** argv) {
   limit("--limit-rate-deg-s", cfg.limits.rate_deg_s, "The same for A/B/C, deg (0: none)");
   limit("--limit-offset-mm", cfg.limits.offset_mm, "The whole correction held, mm (0: none)");
   limit("--limit-offset-deg", cfg.limits.offset_deg, "The same for A/B/C, deg (0: none)");
+  app.add_option("--conveyor-encoder", cfg.encoder_tag,
+                 "An RSI tag after the sensor tags with a conveyor encoder's reading: the "
+                 "conveyor's travel along X since start, mm in 0.01 mm steps (--sensors rsi)");
   std::string force;
   app.add_option("--process-force", force,
                  "After a positioning program ends done, a force pushes the tool this way across "

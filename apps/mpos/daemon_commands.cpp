@@ -145,6 +145,9 @@ std::vector<CLI::App*> add_daemon_commands(CLI::App& app, DaemonArgs& args) {
   out[2]->add_flag(
       "--plain", args.plain_tracking,
       "Track without feeding the part's velocity forward (it then lags a moving part)");
+  out[2]->add_flag("--no-encoder", args.no_encoder,
+                   "Feed forward the velocity estimated from the loop's measurements, not the "
+                   "configured conveyor encoder's (for comparison)");
   out[5]->add_option("action", args.model_words, "accept SIGNAL | reteach SIGNAL")->expected(0, 2);
   return out;
 }
@@ -160,6 +163,8 @@ int run_daemon_command(const std::string& name, const DaemonArgs& args) {
     std::string request = name;
     if (name == "track" && args.plain_tracking) {
       request = "track plain";
+    } else if (name == "track" && args.no_encoder) {
+      request = "track no-encoder";
     }
     if (name == "model") {
       for (const std::string& w : args.model_words) {

@@ -16,6 +16,7 @@ struct DaemonArgs {
   // model: nothing (show it), or "accept SIGNAL" / "reteach SIGNAL".
   std::vector<std::string> model_words;
   bool plain_tracking = false;  // track --plain: no velocity feed-forward
+  bool no_encoder = false;      // track --no-encoder: the velocity estimated, not the encoder's
 };
 
 // Registers the subcommands; returns them so main can tell which was parsed.

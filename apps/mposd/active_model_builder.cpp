@@ -35,6 +35,17 @@ void set_approach(const config::ControllerConfig& c, const Model* model, rt::Loo
   }
 }
 
+// The encoder's signal by its slot in the signal frame (the configuration's order).
+void set_conveyor_encoder(const config::DaemonConfig& cfg, rt::LoopParams& p) {
+  const auto& e = cfg.controller.conveyor_encoder;
+  for (std::size_t i = 0; !e.signal.empty() && i < cfg.signals.size(); ++i) {
+    if (cfg.signals[i].name == e.signal) {
+      p.encoder_slot = static_cast<std::int16_t>(i);
+      p.encoder_direction.head<3>() << e.direction[0], e.direction[1], e.direction[2];
+    }
+  }
+}
+
 }  // namespace
 
 rt::LoopParams loop_params(const config::DaemonConfig& cfg, const Model* model) {
@@ -60,6 +71,7 @@ rt::LoopParams loop_params(const config::DaemonConfig& cfg, const Model* model) 
     }
   }
   set_approach(cfg.controller, model, p);
+  set_conveyor_encoder(cfg, p);
   for (const Dof d : cfg.controller.conveyor_dofs) {
     p.conveyor_mask = static_cast<std::uint8_t>(p.conveyor_mask | (1U << static_cast<unsigned>(d)));
   }

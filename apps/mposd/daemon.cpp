@@ -218,13 +218,17 @@ std::string Daemon::handle(const std::string& request) {
   if (request == "stop") {
     return ask(rt::LoopRequest::kStop, "motion stopped");
   }
-  if (request == "track" || request == "track plain") {
+  if (request == "track" || request == "track plain" || request == "track no-encoder") {
     rt::ControlRequest r;
     r.kind = rt::LoopRequest::kTrack;
-    r.feed_forward = request == "track";
-    return pipeline_->request(r)
-               ? std::string("ok: tracking") + (r.feed_forward ? "" : " (no velocity feed-forward)")
-               : std::string("error: request queue full, try again");
+    r.feed_forward = request != "track plain";
+    r.use_encoder = request == "track";
+    const char* how = !r.feed_forward ? " (no velocity feed-forward)"
+                      : cfg_.controller.conveyor_encoder.signal.empty() ? ""
+                      : r.use_encoder ? " (the conveyor encoder's velocity fed forward)"
+                                      : " (the estimated velocity fed forward, not the encoder's)";
+    return pipeline_->request(r) ? std::string("ok: tracking") + how
+                                 : std::string("error: request queue full, try again");
   }
   if (request == "position") {
     return ask(rt::LoopRequest::kPosition, "positioning");

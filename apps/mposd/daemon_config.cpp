@@ -188,6 +188,7 @@ void check_reply(const MapReader& r, const RobotConfig& robot) {
 
 std::vector<Dof> read_dof_list(const MapReader& r, const char* key);
 std::vector<std::pair<Dof, int>> read_approach(const MapReader& r);
+void read_conveyor_encoder(const MapReader& controller, DaemonConfig& cfg);
 
 void read_robot(const MapReader& top, RobotConfig& robot) {
   if (!top.has("robot")) {
@@ -231,6 +232,35 @@ void read_robot(const MapReader& top, RobotConfig& robot) {
     r.fail_key("request_tag", shown(robot.request_tag) + " is not one of robot.input_tags");
   }
   r.optional("holdon", robot.holdon);
+}
+
+// `conveyor_encoder: {signal: NAME, direction: [DX, DY, DZ]}`: a configured signal the model
+// leaves out (a conveyor's travel is not the robot's), and mm of the part's X, Y, Z per unit.
+void read_conveyor_encoder(const MapReader& controller, DaemonConfig& cfg) {
+  const MapReader r(controller.child("conveyor_encoder"), controller.file(),
+                    "controller.conveyor_encoder", {"signal", "direction"});
+  auto& e = cfg.controller.conveyor_encoder;
+  r.required("signal", e.signal);
+  const auto it = std::find_if(cfg.signals.begin(), cfg.signals.end(),
+                               [&](const SignalConfig& s) { return s.name == e.signal; });
+  if (it == cfg.signals.end()) {
+    r.fail_key("signal", shown(e.signal) + " is not one of the configured signals");
+  }
+  if (it->model) {
+    r.fail_key("signal", shown(e.signal) +
+                             " must be `model: false`: a conveyor's travel is not in the model");
+  }
+  if (!r.has("direction")) {
+    r.fail_key("direction", "missing: the part's X, Y, Z motion (mm) per unit of the signal");
+  }
+  const std::vector<double> d = number_list(r, "direction", "mm per unit");
+  if (d.size() != 3 || (d[0] == 0.0 && d[1] == 0.0 && d[2] == 0.0)) {
+    r.fail_key("direction", "expected [DX, DY, DZ], not all zero: the part's motion per unit");
+  }
+  std::copy(d.begin(), d.end(), e.direction.begin());
+  if (cfg.controller.conveyor_dofs.empty()) {
+    r.fail_key("signal", "needs controller.conveyor_dofs: the DOFs the part moves along");
+  }
 }
 
 // `approach: [+X, -Z]`: each DOF at most once, with the sign of its last motion.
@@ -626,10 +656,10 @@ DaemonConfig load_daemon_config(const std::string& file) {
   read_udp_stream(top, cfg);
   top.optional("model", cfg.model);
   if (top.has("controller")) {
-    const MapReader r(
-        top.child("controller"), file, "controller",
-        {"kind", "kp", "gain", "delay_cycles", "lag_ms", "max_speed_mm_s", "max_speed_deg_s",
-         "conveyor_dofs", "approach", "approach_overshoot_mm", "approach_overshoot_deg"});
+    const MapReader r(top.child("controller"), file, "controller",
+                      {"kind", "kp", "gain", "delay_cycles", "lag_ms", "max_speed_mm_s",
+                       "max_speed_deg_s", "conveyor_dofs", "conveyor_encoder", "approach",
+                       "approach_overshoot_mm", "approach_overshoot_deg"});
     cfg.controller.kind = r.choice("kind", {"predictive", "proportional"}, 0) == 0
                               ? ControllerKind::kPredictive
                               : ControllerKind::kProportional;
@@ -641,6 +671,9 @@ DaemonConfig load_daemon_config(const std::string& file) {
     r.optional("max_speed_deg_s", cfg.controller.max_speed_deg_s, 1e-4, 100.0);
     if (r.has("conveyor_dofs")) {
       cfg.controller.conveyor_dofs = read_dof_list(r, "conveyor_dofs");
+    }
+    if (r.has("conveyor_encoder")) {
+      read_conveyor_encoder(r, cfg);
     }
     if (r.has("approach")) {
       cfg.controller.approach = read_approach(r);

@@ -2,6 +2,7 @@
 // The configuration of mposd, read from a YAML file. board/config/mposd.example.yaml documents
 // every key with its unit and default; this struct holds the same defaults.
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -148,6 +149,13 @@ struct ControllerConfig {
   // its last motion goes in (+1 or −1), so the robot's play is taken up on the same flank every
   // time; and how far past the target that last leg starts (at least twice the play the
   // training measured is used). Empty: positioning ends from wherever the part lay.
+  // A conveyor encoder: the signal that reads the conveyor's travel (a `model: false` signal)
+  // and the part's motion in X, Y, Z (mm) per unit of it. `mpos track` then feeds its velocity
+  // forward instead of estimating the part's. Empty signal: none.
+  struct ConveyorEncoder {
+    std::string signal;
+    std::array<double, 3> direction{};
+  } conveyor_encoder;
   std::vector<std::pair<Dof, int>> approach;
   double approach_overshoot_mm = 0.3;
   double approach_overshoot_deg = 0.03;

@@ -9,26 +9,8 @@ namespace mpos::config {
 
 namespace {
 
-std::string element(const std::string& path, std::size_t k) {
-  return path + "[" + std::to_string(k) + "]";
-}
-
 bool is_line(rt::DerivedOp op) {
   return op == rt::DerivedOp::kLineOffset || op == rt::DerivedOp::kLineAngle;
-}
-
-// A YAML list under `key` of at least one scalar; fails naming the key or the element.
-YAML::Node scalar_list(const MapReader& r, const char* key) {
-  const YAML::Node list = r.child(key);
-  if (!list.IsSequence() || list.size() == 0) {
-    r.fail_key(key, "expected a list, e.g. [s1, s4]");
-  }
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    if (!list[k].IsScalar()) {
-      r.fail(list[k], "'" + element(r.path_of(key), k) + "': expected a single value");
-    }
-  }
-  return list;
 }
 
 void read_inputs(const MapReader& r, DerivedSignalConfig& d) {
@@ -64,27 +46,22 @@ void read_positions(const MapReader& r, DerivedSignalConfig& d) {
     r.fail_key("positions", "missing (required for op " + std::string(to_string(d.op)) +
                                 ": each input's position along the line, mm)");
   }
-  const YAML::Node list = scalar_list(r, "positions");
-  if (list.size() != d.inputs.size()) {
-    r.fail_key("positions", std::to_string(list.size()) + " positions for " +
+  const std::vector<double> positions = number_list(r, "positions", "mm");
+  if (positions.size() != d.inputs.size()) {
+    r.fail_key("positions", std::to_string(positions.size()) + " positions for " +
                                 std::to_string(d.inputs.size()) + " inputs: one per input");
   }
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    const std::string& text = list[k].Scalar();
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    const std::string path = "'" + element(r.path_of("positions"), k) + "': ";
-    if (ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(v)) {
-      r.fail(list[k], path + "expected a finite number (mm), found " + shown(text));
-    }
+  const YAML::Node list = r.child("positions");
+  for (std::size_t k = 0; k < positions.size(); ++k) {
     for (std::size_t j = 0; j < k; ++j) {
-      if (d.positions[j] == v) {
-        r.fail(list[k], path + "the same position as positions[" + std::to_string(j) +
+      if (positions[j] == positions[k]) {
+        r.fail(list[k], "'" + element(r.path_of("positions"), k) +
+                            "': the same position as positions[" + std::to_string(j) +
                             "]: no line is fitted through one point");
       }
     }
-    d.positions.push_back(v);
   }
+  d.positions = positions;
 }
 
 // Depth first from derived signal `i`: appends it to the order after its derived inputs, and

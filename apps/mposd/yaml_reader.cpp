@@ -3,6 +3,7 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -323,6 +324,39 @@ std::size_t MapReader::choice(const char* key, std::initializer_list<const char*
   }
   fail_key(key, "expected one of " + list(choices) + ", found " +
                     (n.IsScalar() ? shown(n.Scalar()) : "'?'"));
+}
+
+std::string element(const std::string& path, std::size_t k) {
+  return path + "[" + std::to_string(k) + "]";
+}
+
+YAML::Node scalar_list(const MapReader& r, const char* key) {
+  const YAML::Node list = r.child(key);
+  if (!list.IsSequence() || list.size() == 0) {
+    r.fail_key(key, "expected a list, e.g. [s1, s4]");
+  }
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    if (!list[k].IsScalar()) {
+      r.fail(list[k], "'" + element(r.path_of(key), k) + "': expected a single value");
+    }
+  }
+  return list;
+}
+
+std::vector<double> number_list(const MapReader& r, const char* key, const char* what) {
+  const YAML::Node list = scalar_list(r, key);
+  std::vector<double> out;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string& text = list[k].Scalar();
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(v)) {
+      r.fail(list[k], "'" + element(r.path_of(key), k) + "': expected a finite number (" + what +
+                          "), found " + shown(text));
+    }
+    out.push_back(v);
+  }
+  return out;
 }
 
 }  // namespace mpos::config

@@ -67,4 +67,13 @@ YAML::Node load_yaml(const std::string& file);
 // 5 MB value must not make a 5 MB message).
 std::string shown(std::string_view value);
 
+// "path[k]": element k of the list at `path`, for error messages.
+std::string element(const std::string& path, std::size_t k);
+
+// A YAML list under `key` of at least one scalar; fails naming the key or the element.
+YAML::Node scalar_list(const MapReader& r, const char* key);
+
+// A list of finite numbers under `key` (`what` says what one is, for the message, e.g. "mm").
+std::vector<double> number_list(const MapReader& r, const char* key, const char* what);
+
 }  // namespace mpos::config

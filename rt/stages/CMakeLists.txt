@@ -5,6 +5,7 @@ add_library(mpos_rt_stages
   src/answer_governor.cpp
   src/compute_stage.cpp
   src/controller.cpp
+  src/conveyor_encoder.cpp
   src/correction.cpp
   src/derived_signals.cpp
   src/loop_hooks.cpp
@@ -22,6 +23,7 @@ if(MPOS_BUILD_TESTS)
     tests/test_acquisition_stage.cpp
     tests/test_compute_stage.cpp
     tests/test_controller.cpp
+    tests/test_conveyor_encoder.cpp
     tests/test_derived_signals.cpp
     tests/test_one_side_approach.cpp
     tests/test_pipeline.cpp

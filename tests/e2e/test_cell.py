@@ -343,21 +343,30 @@ def linear(bin_dir, tmp):
 
 
 def line(bin_dir, tmp):
-    """A part entering on a conveyor at 1, 10 and 100 mm/s, tracked with its velocity fed
-    forward and without, on one trained cell at 12 ms (the issue's goals: 0.01 mm at 1 mm/s,
-    0.1 mm at 100 mm/s). Judged on the median of the last second, so that a late answer's
-    single spike (a missed 1.2 mm step at 100 mm/s) does not decide it; the note has the max."""
+    """A part entering on a conveyor at 1, 10 and 100 mm/s, tracked with the conveyor encoder's
+    velocity fed forward, with the velocity estimated from the loop's measurements, and without
+    feed-forward, on one trained cell at 12 ms (the issue's goals: 0.01 mm at 1 mm/s, 0.1 mm at
+    100 mm/s). Judged on the median of the last second, so that a compute overrun's single
+    spike (the robot holding one cycle: 1.2 mm of travel at 100 mm/s) does not decide it; the
+    note has the max."""
     runs = line_tracking.run(bin_dir, tmp, speeds=(1, 10, 100), log=print)
-    by = {(r["speed_mm_s"], r["feed_forward"]): r for r in runs}
+    by = {(r["speed_mm_s"], r["mode"]): r for r in runs}
     for speed in (1, 10, 100):
-        fed, plain = by[(speed, True)], by[(speed, False)]
-        check(fed["state"] == "tracking", f"{speed} mm/s: still tracking ({fed['state']})")
-        check(fed["steady_median_mm"] <= fed["goal_mm"] and
-              abs(fed["steady_mean_x_mm"]) <= fed["goal_mm"],
-              f"{speed} mm/s with feed-forward: median {fed['steady_median_mm']:.4f} mm, "
-              f"mean X {fed['steady_mean_x_mm']:+.4f} mm (goal {fed['goal_mm']})")
+        for mode in ("encoder", "estimate"):
+            fed = by[(speed, mode)]
+            check(fed["state"] == "tracking", f"{speed} mm/s, {mode}: still tracking ({fed['state']})")
+            check(fed["steady_median_mm"] <= fed["goal_mm"] and
+                  abs(fed["steady_mean_x_mm"]) <= fed["goal_mm"],
+                  f"{speed} mm/s, {mode}: median {fed['steady_median_mm']:.4f} mm, mean X "
+                  f"{fed['steady_mean_x_mm']:+.4f} mm (goal {fed['goal_mm']})")
+        plain = by[(speed, "plain")]
         check(plain["steady_mean_x_mm"] < -0.04 * speed,
               f"{speed} mm/s without: X lags {plain['steady_mean_x_mm']:+.4f} mm")
+    # The encoder's velocity is there from the first cycle: a part entering at 100 mm/s is
+    # caught within half a second.
+    enc = by[(100, "encoder")]
+    check(enc["lock_on_s"] is not None and enc["lock_on_s"] < 1.0,
+          f"100 mm/s with the encoder: locked on after {enc['lock_on_s']} s")
 
 
 def approach(bin_dir, tmp):

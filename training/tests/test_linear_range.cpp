@@ -98,8 +98,8 @@ TEST(LinearRange, FindsAClipWithinAQuarterMillimetre) {
 TEST(LinearRange, FindsASmoothSaturationSoonAfterItsKnee) {
   // Bends from 2.475 towards a ceiling 1 higher: about u²/2 below the line after u.
   const auto knee = [](double v) { return v <= 2.475 ? v : 2.475 - std::expm1(-(v - 2.475)); };
-  const LinearRange& s3x =
-      find(detect_linear_ranges(make_trace(sensitivity(), 2, knee)), "s3", Dof::X);
+  const auto ranges = detect_linear_ranges(make_trace(sensitivity(), 2, knee));
+  const LinearRange& s3x = find(ranges, "s3", Dof::X);
   EXPECT_TRUE(s3x.high_cut);
   EXPECT_GT(s3x.high, 2.5);
   EXPECT_LT(s3x.high, 3.5);

@@ -156,6 +156,27 @@ TEST_F(DaemonConfigTest, ReadsTheOneSideApproach) {
                "a quarter of limits.max_offset_mm");
 }
 
+TEST_F(DaemonConfigTest, ReadsAConveyorEncoder) {
+  const std::string signals =
+      "signals:\n  - {name: s1, source: udp, channel: 0}\n"
+      "  - {name: belt, source: udp, channel: 1, model: false}\n";
+  const DaemonConfig c = load(control() + signals +
+                              "controller:\n  conveyor_dofs: [X]\n"
+                              "  conveyor_encoder: {signal: belt, direction: [0.5, 0, 0]}\n");
+  EXPECT_EQ(c.controller.conveyor_encoder.signal, "belt");
+  EXPECT_DOUBLE_EQ(c.controller.conveyor_encoder.direction[0], 0.5);
+  EXPECT_TRUE(load(control()).controller.conveyor_encoder.signal.empty());
+  const std::string head = signals + "controller:\n  conveyor_dofs: [X]\n  conveyor_encoder: ";
+  expect_error(head + "{signal: nope, direction: [1, 0, 0]}\n", 6, "not one of the configured");
+  expect_error(head + "{signal: s1, direction: [1, 0, 0]}\n", 6, "must be `model: false`");
+  expect_error(head + "{signal: belt}\n", 6, "direction");
+  expect_error(head + "{signal: belt, direction: [1, 0]}\n", 6, "[DX, DY, DZ]");
+  expect_error(head + "{signal: belt, direction: [0, 0, 0]}\n", 6, "not all zero");
+  expect_error(head + "{signal: belt, direction: [x, 0, 0]}\n", 6, "finite number");
+  expect_error(signals + "controller:\n  conveyor_encoder: {signal: belt, direction: [1, 0, 0]}\n",
+               5, "needs controller.conveyor_dofs");
+}
+
 TEST_F(DaemonConfigTest, ChecksTheTrainingAndPositioningKeys) {
   expect_error("robot:\n  input_tags: [AK.A1]\n  request_tag: In.i1\n", 3, "not one of");
   expect_error("training:\n  dofs: [X, B]\n", 2, "robot.dofs does not drive");

@@ -35,5 +35,19 @@ TEST(LoopParams, TheApproachActsOnTheModelsDofsAndTakesUpTheMeasuredPlay) {
   EXPECT_EQ(none.approach_side[0], 0);
 }
 
+TEST(LoopParams, AConveyorEncoderIsFoundByItsSignalsSlot) {
+  config::DaemonConfig cfg;
+  cfg.signals.resize(3);
+  cfg.signals[0].name = "s1";
+  cfg.signals[1].name = "s2";
+  cfg.signals[2].name = "belt";
+  cfg.controller.conveyor_encoder.signal = "belt";
+  cfg.controller.conveyor_encoder.direction = {0.0, 2.0, 0.0};
+  const rt::LoopParams p = loop_params(cfg, nullptr);
+  EXPECT_EQ(p.encoder_slot, 2);
+  EXPECT_DOUBLE_EQ(p.encoder_direction[1], 2.0);
+  EXPECT_EQ(loop_params(config::DaemonConfig{}, nullptr).encoder_slot, -1);
+}
+
 }  // namespace
 }  // namespace mpos::daemon

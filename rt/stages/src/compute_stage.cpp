@@ -73,6 +73,7 @@ void ComputeStage::start(const ControlRequest& r, std::int64_t now_ns) noexcept 
   const LoopRequest kind = r.kind;
   const TrainingPlan& plan = r.plan;
   feed_forward_ = r.feed_forward;
+  use_encoder_ = r.use_encoder;
   if (kind == LoopRequest::kStop) {
     cmd_.state = LoopState::kIdle;
     return;
@@ -318,6 +319,14 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
     record_row(frame, now_ns, false, cmd_.offset);
   }
 
+  // A conveyor encoder is followed in every state, so that tracking starts with its velocity
+  // (a part that enters at speed).
+  const PoseVector* encoder_velocity =
+      model.params.encoder_slot >= 0 && frame.sequence != 0
+          ? encoder_.update(frame, static_cast<std::uint32_t>(model.params.encoder_slot),
+                            model.params.encoder_direction)
+          : nullptr;
+
   if (moving(cmd_.state) && link_.fault != LinkFault::kNone) {
     fault(FaultCode::kRobotLink, static_cast<std::size_t>(link_.fault));
     return cmd_;
@@ -394,8 +403,9 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
       return cmd_;
     }
   }
-  apply(controller_.increment(aimed, cmd_.offset, p,
-                              cmd_.state == LoopState::kTracking && feed_forward_),
+  const bool feed_forward = cmd_.state == LoopState::kTracking && feed_forward_;
+  apply(controller_.increment(aimed, cmd_.offset, p, feed_forward,
+                              use_encoder_ ? encoder_velocity : nullptr, &link_.applied),
         p, now_ns);
   return cmd_;
 }

@@ -31,67 +31,47 @@ void Controller::reset() noexcept {
   in_flight_.setZero();
   base_.setZero();
   started_ = false;
-  target_head_ = 0;
-  target_filled_ = 0;
+  target_.reset();
+  target_steps_ = 0;
   velocity_.setZero();
   tool_.setZero();
 }
 
 void Controller::estimate_velocity(const PoseVector& target, double cycle_s,
                                    std::uint8_t dofs) noexcept {
-  target_head_ = (target_head_ + 1) % target_.size();
-  target_[target_head_] = target;
-  target_filled_ = std::min(target_filled_ + 1, target_.size());
-  if (target_filled_ < target_.size()) {
+  target_.push(static_cast<double>(target_steps_++) * cycle_s, target);
+  if (!target_.full()) {
     velocity_.setZero();  // too short a history to tell a speed from noise
     return;
   }
-  // Least-squares slope over equally spaced samples: Σ (i − ī)(x_i − x̄) / Σ (i − ī)².
-  constexpr auto kN = static_cast<double>(kVelocityWindow);
-  const double mean_i = (kN - 1.0) / 2.0;
-  PoseVector mean_x = PoseVector::Zero();
-  for (const PoseVector& x : target_) {
-    mean_x += x;
-  }
-  mean_x /= kN;
-  PoseVector num = PoseVector::Zero();
-  double den = 0.0;
-  for (std::size_t age = 0; age < target_.size(); ++age) {
-    const double i = kN - 1.0 - static_cast<double>(age);  // the newest has the largest i
-    const PoseVector& x = target_[(target_head_ + target_.size() - age) % target_.size()];
-    num += (i - mean_i) * (x - mean_x);
-    den += (i - mean_i) * (i - mean_i);
-  }
-  const PoseVector slope = num / den;
+  PoseVector slope;
+  PoseVector slope_se;
+  target_.fit(slope, slope_se);
   // Only along the conveyor, and only a velocity the window tells apart from its own scatter:
   // a part that stands, seen through the play of the robot's gears (the command reversing
   // within it while the tool does not follow), looks like a target moving with the command,
   // and feeding that forward drives the command through the play (seen on the simulated cell:
   // 0.025 mm rms in Y and Z where 0.005 without).
-  PoseVector scatter = PoseVector::Zero();
-  for (std::size_t age = 0; age < target_.size(); ++age) {
-    const double i = kN - 1.0 - static_cast<double>(age);
-    const PoseVector& x = target_[(target_head_ + target_.size() - age) % target_.size()];
-    scatter += (x - mean_x - slope * (i - mean_i)).cwiseAbs2();
-  }
-  const PoseVector slope_se = (scatter / ((kN - 2.0) * den)).cwiseSqrt();
   for (Eigen::Index d = 0; d < velocity_.size(); ++d) {
     const bool conveyor = ((static_cast<unsigned>(dofs) >> static_cast<unsigned>(d)) & 1U) != 0;
-    velocity_[d] =
-        conveyor && std::abs(slope[d]) > kSignificance * slope_se[d] ? slope[d] / cycle_s : 0.0;
+    velocity_[d] = conveyor && std::abs(slope[d]) > kSignificance * slope_se[d] ? slope[d] : 0.0;
   }
 }
 
 PoseVector Controller::increment(const PoseVector& delta_r, const PoseVector& commanded,
-                                 const LoopParams& p, bool feed_forward) noexcept {
+                                 const LoopParams& p, bool feed_forward,
+                                 const PoseVector* measured_velocity,
+                                 const PoseVector* robot_applied) noexcept {
   if (!started_) {
     // Whatever was commanded before this motion has long acted (or the robot would be moving).
     base_ = commanded;
     started_ = true;
   }
   const PoseVector own = commanded - base_;
+  // What went out by the previous answer: normally all that was commanded so far.
+  const PoseVector sent = robot_applied != nullptr ? (*robot_applied - base_).eval() : own;
   head_ = (head_ + 1) % history_.size();
-  history_[head_] = own;
+  history_[head_] = sent;
   filled_ = std::min(filled_ + 1, history_.size());
   // The command that reaches Δr now left delay_cycles ago; before the history is that deep,
   // nothing of this motion has arrived yet.
@@ -101,8 +81,8 @@ PoseVector Controller::increment(const PoseVector& delta_r, const PoseVector& co
                                   : PoseVector::Zero().eval();
   const double alpha = p.lag_s > 0.0 ? 1.0 - std::exp(-p.cycle_s / p.lag_s) : 1.0;
   response_ += alpha * (arriving - response_);
-  // Δr shows the robot where response_ has taken it; what is still in flight will move it
-  // further by (own − response_).
+  // Δr shows the robot where response_ has taken it; what is still in flight (also what has
+  // not gone out yet) will move it further by (own − response_).
   in_flight_ = own - response_;
   if (p.controller == ControllerKind::kProportional) {
     return controller_increment(delta_r, p);  // the model above only tells the stop criterion
@@ -113,7 +93,12 @@ PoseVector Controller::increment(const PoseVector& delta_r, const PoseVector& co
   }
   // The tool follows the modelled response only beyond the play.
   tool_ = tool_.cwiseMax(response_ - p.backlash / 2.0).cwiseMin(response_ + p.backlash / 2.0);
+  // The estimate runs on also with a measured velocity: should that stop (an encoder's signal
+  // lost), it takes over at once.
   estimate_velocity(tool_ - delta_r, p.cycle_s, p.conveyor_mask);
+  if (measured_velocity != nullptr) {
+    velocity_ = *measured_velocity;
+  }
   // How far the robot's response lags a ramp: the dead time, and (1 − α)/α cycles for the
   // discrete first-order lag (τ − cycle/2 for a lag much longer than a cycle).
   const double ahead = (static_cast<double>(delay) + (1.0 - alpha) / alpha) * p.cycle_s;

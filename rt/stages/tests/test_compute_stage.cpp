@@ -138,6 +138,40 @@ TEST(ComputeStage, AOneSideApproachVisitsItsFarPointBeforeItIsDone) {
   EXPECT_EQ(c.last().approaches, 1);
 }
 
+// Tracking with a conveyor encoder (slot 3, mm along X) moving at 100 mm/s: its velocity is fed
+// forward although Δr shows nothing yet; told not to use it, the loop sees a part that stands.
+TEST(ComputeStage, TrackingFeedsAConveyorEncodersVelocityForward) {
+  const auto offset_after = [](bool use_encoder) {
+    ActiveModel m = xyz_model();
+    m.params.controller = ControllerKind::kPredictive;
+    m.params.conveyor_mask = 1U;
+    m.params.encoder_slot = 3;
+    m.params.encoder_direction[0] = 1.0;
+    m.params.max_speed_mm_s = 200.0;
+    m.params.max_step_mm = 5.0;
+    m.params.max_rate_mm_s = 300.0;
+    m.params.max_offset_mm = 100.0;
+    ComputeStage c;
+    ControlRequest track;
+    track.kind = LoopRequest::kTrack;
+    track.use_encoder = use_encoder;
+    c.request(track);
+    SignalFrame f = frame(10.0, 20.0, 30.0);
+    f.count = 4;
+    std::int64_t t = 0;
+    for (int k = 0; k < 20; ++k, t += 12 * kMs) {
+      f.values[3] = 1.2 * k;
+      f.sample_ns[3] = t;
+      step_at(c, m, f, t);
+      EXPECT_EQ(c.last().state, LoopState::kTracking) << k;
+    }
+    return c.last().offset[0];
+  };
+  // From the eighth reading on: 1.2 mm a cycle and the look-ahead on top.
+  EXPECT_GT(offset_after(true), 12 * 1.2);
+  EXPECT_EQ(offset_after(false), 0.0);
+}
+
 TEST(ComputeStage, AMotionSweepingThroughZeroDoesNotStopItThoughItsMeanIsZero) {
   ActiveModel m = xyz_model();
   m.params.kp = 1e-6;  // Δr is what the frames say

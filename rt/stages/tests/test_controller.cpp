@@ -121,6 +121,42 @@ TEST(Controller, FeedsAConveyorsVelocityForward) {
   }
 }
 
+// Tracking at 100 mm/s, one answer misses its cycle (compute overran): the robot holds for a
+// cycle and takes both increments with the next answer. Told what the robot held, the response
+// model sees the hold; without, it takes the command as sent on time, the part seems to jump by
+// a cycle's travel, and that is fed forward for a whole velocity window. Returns the worst
+// |Δr_X| from ten cycles after the miss (the hold itself is the same either way) for a second.
+double worst_after_a_missed_answer(bool tell_applied) {
+  LoopParams p = params(ControllerKind::kPredictive);
+  p.conveyor_mask = 1U << static_cast<unsigned>(Dof::X);
+  DelayedRobot robot{p.delay_cycles, p.lag_s, p.cycle_s, {}, PoseVector::Zero()};
+  Controller c;
+  PoseVector offset = PoseVector::Zero();
+  PoseVector held = PoseVector::Zero();  // what the robot took: the RSI books
+  const int missed = 200;
+  double worst = 0.0;
+  for (int k = 0; k < missed + 84; ++k) {
+    PoseVector error = PoseVector::Zero();
+    error[0] = -0.5 - 100.0 * p.cycle_s * k;
+    const PoseVector dr = robot.measure(error);
+    if (k > missed + 10) {
+      worst = std::max(worst, std::abs(dr[0]));
+    }
+    offset += c.increment(dr, offset, p, true, nullptr, tell_applied ? &held : nullptr);
+    if (k != missed) {
+      held = offset;  // the answer went out in time
+    }
+    robot.command(held);
+  }
+  return worst;
+}
+
+TEST(Controller, AMissedAnswerIsNotTakenForTheTargetJumping) {
+  const double told = worst_after_a_missed_answer(true);
+  const double untold = worst_after_a_missed_answer(false);
+  EXPECT_LT(told, 0.6 * untold) << told << " vs " << untold;
+}
+
 TEST(Controller, FeedsForwardOnlyAlongTheConveyor) {
   LoopParams p = params(ControllerKind::kPredictive);
   p.conveyor_mask = 1U << static_cast<unsigned>(Dof::Y);  // the part moves along X: not fed

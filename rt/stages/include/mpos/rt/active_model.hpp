@@ -30,6 +30,11 @@ struct LoopParams {
   double lag_s = 0.016;  // predictive: its first-order lag (from the training)
   // Bit d (a Dof): a tracked part may move along it, its velocity is fed forward (controller.hpp).
   std::uint8_t conveyor_mask = 0;
+  // A conveyor encoder (conveyor_encoder.hpp): the frame slot of its signal (−1: none) and the
+  // part's motion per unit of it (mm). While tracking, its velocity is fed forward instead of
+  // the one estimated from the loop's measurements.
+  std::int16_t encoder_slot = -1;
+  PoseVector encoder_direction = PoseVector::Zero();
   // The robot's play per DOF (full width, mm and deg; from the training's trace alignment): the
   // tool follows a reversing command only once it is taken up.
   PoseVector backlash = PoseVector::Zero();

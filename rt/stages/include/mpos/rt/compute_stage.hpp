@@ -12,6 +12,7 @@
 #include "mpos/hal/training_plan.hpp"
 #include "mpos/rt/active_model.hpp"
 #include "mpos/rt/controller.hpp"
+#include "mpos/rt/conveyor_encoder.hpp"
 #include "mpos/rt/correction.hpp"
 #include "mpos/rt/one_side_approach.hpp"
 #include "mpos/rt/window_sum.hpp"
@@ -27,6 +28,7 @@ struct ControlRequest {
   // kTrack: estimate the part's velocity and feed it forward (controller.hpp); off tracks as
   // positioning does, lagging a moving part.
   bool feed_forward = true;
+  bool use_encoder = true;  // tracking: a configured conveyor encoder's velocity, not the estimate
 };
 
 // One row of the training trace, handed to the non-RT side through a ring; outside a training,
@@ -116,6 +118,8 @@ class ComputeStage {  // NOLINT(clang-analyzer-optin.performance.Padding)
   Controller controller_;
   OneSideApproach approach_;  // of the current positioning
   bool feed_forward_ = true;  // of the current tracking
+  bool use_encoder_ = true;
+  ConveyorEncoder encoder_;
   bool pending_ = false;
   ControlRequest pending_request_;
   std::int64_t started_ns_ = 0;

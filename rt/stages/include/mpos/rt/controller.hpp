@@ -28,6 +28,7 @@
 
 #include "mpos/hal/pose.hpp"
 #include "mpos/rt/active_model.hpp"
+#include "mpos/rt/line_fit_window.hpp"
 
 namespace mpos::rt {
 
@@ -47,12 +48,19 @@ class Controller {
   // motion (what the robot has been told, whether or not it has acted on it yet).
   // The kind, gains and response model come from p.
   // `feed_forward`: the target moves; estimate its velocity and feed it forward (predictive
-  // only; see the file comment).
+  // only; see the file comment). `measured_velocity` (per second; a conveyor encoder's), when
+  // given, is fed forward instead of the estimate.
+  // `robot_applied`: what the robot holds by the RSI stage's books, when known. The response
+  // model then starts each command's dead time when it really went out: a command that missed
+  // its answer (compute overran, the answer was late) reaches the robot a cycle later, and a
+  // model that took it as sent on time would see the part jump by a cycle's travel (1.2 mm at
+  // 100 mm/s) and feed that forward for a whole velocity window.
   PoseVector increment(const PoseVector& delta_r, const PoseVector& commanded, const LoopParams& p,
-                       bool feed_forward = false) noexcept;
+                       bool feed_forward = false, const PoseVector* measured_velocity = nullptr,
+                       const PoseVector* robot_applied = nullptr) noexcept;
 
-  // The target's velocity as the last feed-forward step estimated it (per second; zero until
-  // the window is full).
+  // The target's velocity the last feed-forward step used (per second; zero until the window
+  // is full): the estimate, or the measured velocity it was given.
   const PoseVector& target_velocity() const noexcept { return velocity_; }
 
   // What has been commanded but, by the response model, not carried out yet (either kind of
@@ -65,7 +73,7 @@ class Controller {
   static constexpr double kSignificance = 4.0;
 
  private:
-  // Commanded offsets of the last cycles, newest at head_: the dead-time line.
+  // Offsets sent to the robot in the last cycles, newest at head_: the dead-time line.
   std::array<PoseVector, kMaxDelayCycles + 1> history_{};
   std::size_t head_ = 0;
   std::size_t filled_ = 0;
@@ -73,10 +81,9 @@ class Controller {
   PoseVector response_ = PoseVector::Zero();  // modelled robot offset (relative to base_)
   PoseVector in_flight_ = PoseVector::Zero();
   bool started_ = false;
-  // The target's last positions (response − Δr), newest at target_head_, for its velocity.
-  std::array<PoseVector, kVelocityWindow> target_{};
-  std::size_t target_head_ = 0;
-  std::size_t target_filled_ = 0;
+  // The target's last positions (response − Δr), for its velocity; timed by step count.
+  LineFitWindow<kVelocityWindow> target_;
+  std::uint64_t target_steps_ = 0;
   PoseVector velocity_ = PoseVector::Zero();
   // Where the response model puts the tool itself: response_ through the play (LoopParams::
   // backlash), so that a command reversing within the play is not taken for the target moving.
