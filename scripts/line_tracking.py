@@ -3,7 +3,8 @@ enters at 1, 10 and 100 mm/s along X, tracked with the conveyor encoder's veloci
 (`mpos track`; the cell's encoder rides in <Rob> as Enc.X), with the velocity estimated from the
 loop's own measurements (`mpos track --no-encoder`) and without feed-forward (`mpos track
 --plain`), in one run on one trained cell. For each: the time from the start of tracking until
-the true error stays within the goal, and the steady true error.
+the true error stays within the goal for half a second (lock-on), the steady true error over the
+last second, and the compute overruns in the run (each one a cycle the robot held).
 
     python3 scripts/line_tracking.py build/bin        # prints a table, then the figures as JSON
 """

@@ -95,6 +95,9 @@ controller:
   max_speed_mm_s: 10.0      # the controller never commands faster, mm/s (default 10)
   # conveyor_dofs: [X]      # tracking a moving part: its velocity is estimated and fed forward
   #                         # along these DOFs (the conveyor's direction; default none)
+  # conveyor_encoder: {signal: belt, direction: [1, 0, 0]}   # a `model: false` signal reading
+  #                         # the conveyor's travel, and the part's X, Y, Z motion (mm) per unit
+  #                         # of it: its velocity is fed forward instead (default none)
   # approach: [+X, -Z]      # positioning ends with a motion in these directions, from past the
   #                         # target, so the gear play is taken up on one flank: give the
   #                         # direction the following process pushes in (default none)
