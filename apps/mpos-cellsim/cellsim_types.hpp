@@ -44,7 +44,7 @@ struct CellSimConfig {
   // kRsi: a conveyor encoder's tag after the sensor tags, reading the conveyor's travel along
   // X in mm (0.01 mm steps) since start; empty: none.
   std::string encoder_tag;
-  std::string status_tag;                // read from <Sen>; empty: not expected
+  std::string status_tag;  // read from <Sen>; empty: not expected
   std::string done_tag;
   std::string fault_tag;
   int pause_cycles = 15;  // RSI off during `home`
