@@ -18,12 +18,6 @@ RobotPlantConfig ideal_arm() {
   return c;
 }
 
-PoseVector x_only(double x) {
-  PoseVector p = PoseVector::Zero();
-  p[0] = x;
-  return p;
-}
-
 TEST(RobotPlant, StartsAtTheProgramPoseWithoutCorrection) {
   PoseVector program;
   program << 1000.0, 0.0, 800.0, 0.0, 0.0, 0.0;
@@ -39,7 +33,7 @@ TEST(RobotPlant, AStepInCorrectionActsAfterTheDelayAndReaches63PercentAfterTheLa
   c.lag_s = 0.016;
   RobotPlant plant(c, PoseVector::Zero(), 1);
   const double dt = 0.004;
-  const PoseVector step = x_only(1.0);
+  const PoseVector step = along(Dof::X, 1.0);
   plant.step(step, dt);  // call 0: the correction arrives
   EXPECT_EQ(plant.reported_pose()[0], 0.0);
   plant.step(step, dt);  // call 1: still in the dead time
@@ -65,9 +59,9 @@ TEST(RobotPlant, TheDelayCountsCyclesAtA12msCycleToo) {
   c.delay_cycles = 1;
   c.lag_s = 0.016;
   RobotPlant plant(c, PoseVector::Zero(), 1);
-  plant.step(x_only(2.0), 0.012);
+  plant.step(along(Dof::X, 2.0), 0.012);
   EXPECT_EQ(plant.reported_pose()[0], 0.0);
-  plant.step(x_only(2.0), 0.012);
+  plant.step(along(Dof::X, 2.0), 0.012);
   EXPECT_NEAR(plant.reported_pose()[0], 2.0 * (1.0 - std::exp(-0.75)), 1e-12);
 }
 
@@ -89,7 +83,7 @@ TEST(RobotPlant, ToolLagsTheReportedPoseByHalfTheBacklash) {
   c.lag_s = 0.0;
   c.mechanics.backlash[0] = 0.15;
   RobotPlant plant(c, PoseVector::Zero(), 1);
-  plant.step(x_only(1.0), 0.004);
+  plant.step(along(Dof::X, 1.0), 0.004);
   EXPECT_DOUBLE_EQ(plant.reported_pose()[0], 1.0);
   EXPECT_DOUBLE_EQ(plant.tool_pose()[0], 1.0 - 0.075);
 }
@@ -130,11 +124,11 @@ TEST(RobotPlant, MoveToResetsTheCorrectionIncludingTheOneInTheDeadTime) {
   c.lag_s = 0.0;
   RobotPlant plant(c, PoseVector::Zero(), 1);
   for (int i = 0; i < 5; ++i) {
-    plant.step(x_only(3.0), 0.004);
+    plant.step(along(Dof::X, 3.0), 0.004);
   }
   EXPECT_DOUBLE_EQ(plant.reported_pose()[0], 3.0);
-  plant.step(x_only(5.0), 0.004);  // in the dead time when the program moves
-  const PoseVector home = x_only(10.0);
+  plant.step(along(Dof::X, 5.0), 0.004);  // in the dead time when the program moves
+  const PoseVector home = along(Dof::X, 10.0);
   plant.move_to(home);
   EXPECT_EQ(plant.reported_pose(), home);
   EXPECT_EQ(plant.applied_correction(), PoseVector::Zero());
@@ -151,7 +145,7 @@ TEST(RobotPlant, IsReproducibleFromItsSeed) {
   RobotPlant other(c, PoseVector::Zero(), 12);
   bool differs = false;
   for (int i = 0; i < 50; ++i) {
-    const PoseVector corr = x_only(0.01 * i);
+    const PoseVector corr = along(Dof::X, 0.01 * i);
     a.step(corr, 0.004);
     b.step(corr, 0.004);
     other.step(corr, 0.004);
@@ -179,7 +173,7 @@ TEST(RobotPlant, RefusesBadSettings) {
   EXPECT_THROW(RobotPlant(c, PoseVector::Zero(), 1), std::invalid_argument);
   RobotPlant plant(RobotPlantConfig{}, PoseVector::Zero(), 1);
   EXPECT_THROW(plant.step(PoseVector::Zero(), 0.0), std::invalid_argument);
-  EXPECT_THROW(plant.step(x_only(std::nan("")), 0.004), std::invalid_argument);
+  EXPECT_THROW(plant.step(along(Dof::X, std::nan("")), 0.004), std::invalid_argument);
 }
 
 }  // namespace

@@ -17,17 +17,11 @@ LoopParams approach_x_up(double overshoot) {
   return p;
 }
 
-PoseVector x_at(double x) {
-  PoseVector v = PoseVector::Zero();
-  v[0] = x;
-  return v;
-}
-
 TEST(OneSideApproach, WithoutASideItAimsAtTheTargetItself) {
   OneSideApproach a;
   const LoopParams p;
   for (const double x : {1.0, -1.0, 0.0}) {
-    EXPECT_EQ(a.aim(x_at(x), p), PoseVector::Zero());
+    EXPECT_EQ(a.aim(along(Dof::X, x), p), PoseVector::Zero());
     EXPECT_FALSE(a.pending());
   }
   EXPECT_EQ(a.approaches(), 0);
@@ -38,18 +32,19 @@ TEST(OneSideApproach, AimsPastTheTargetOnTheFarSideThenAtTheTarget) {
   const LoopParams p = approach_x_up(0.3);
   // The last motion is to go up (+X), so the tool first goes below its target by 0.3 mm, even
   // from a start below it: the last leg must not start wherever the part happened to be.
-  EXPECT_DOUBLE_EQ(a.aim(x_at(-1.0), p)[0], -0.3);
+  EXPECT_DOUBLE_EQ(a.aim(along(Dof::X, -1.0), p)[0], -0.3);
   EXPECT_TRUE(a.pending());
-  EXPECT_DOUBLE_EQ(a.aim(x_at(-1.0), p)[0], -0.3);  // beyond it: the loop goes up to it first
+  EXPECT_DOUBLE_EQ(a.aim(along(Dof::X, -1.0), p)[0],
+                   -0.3);  // beyond it: the loop goes up to it first
   EXPECT_TRUE(a.pending());
-  EXPECT_DOUBLE_EQ(a.aim(x_at(-0.2), p)[0], -0.3);  // not within a quarter of it yet
+  EXPECT_DOUBLE_EQ(a.aim(along(Dof::X, -0.2), p)[0], -0.3);  // not within a quarter of it yet
   EXPECT_TRUE(a.pending());
-  EXPECT_DOUBLE_EQ(a.aim(x_at(-0.23), p)[0], 0.0);
+  EXPECT_DOUBLE_EQ(a.aim(along(Dof::X, -0.23), p)[0], 0.0);
   EXPECT_FALSE(a.pending());
-  EXPECT_DOUBLE_EQ(a.aim(x_at(-0.1), p)[0], 0.0);
+  EXPECT_DOUBLE_EQ(a.aim(along(Dof::X, -0.1), p)[0], 0.0);
   EXPECT_EQ(a.approaches(), 1);
   a.reset();
-  EXPECT_DOUBLE_EQ(a.aim(x_at(0.0), p)[0], -0.3);  // a new positioning starts over
+  EXPECT_DOUBLE_EQ(a.aim(along(Dof::X, 0.0), p)[0], -0.3);  // a new positioning starts over
   EXPECT_EQ(a.approaches(), 1);
 }
 
@@ -57,23 +52,23 @@ TEST(OneSideApproach, AnOvershootOnTheLastLegStartsAgainAtMostThreeTimes) {
   OneSideApproach a;
   const LoopParams p = approach_x_up(0.3);
   for (int round = 1; round <= OneSideApproach::kMaxApproaches; ++round) {
-    a.aim(x_at(-1.0), p);
-    a.aim(x_at(-0.3), p);  // the far point
+    a.aim(along(Dof::X, -1.0), p);
+    a.aim(along(Dof::X, -0.3), p);  // the far point
     ASSERT_FALSE(a.pending()) << round;
     // Sensor noise a little past the target, below the tolerance on average: not an overshoot.
     for (int i = 0; i < 50; ++i) {
-      a.aim(x_at(i % 2 == 0 ? 0.02 : -0.015), p);
+      a.aim(along(Dof::X, i % 2 == 0 ? 0.02 : -0.015), p);
     }
     ASSERT_FALSE(a.pending()) << round;
     // Past the target by 0.05 mm for a while: bringing it back would turn the play over.
     for (int i = 0; i < 50 && !a.pending(); ++i) {
-      a.aim(x_at(0.05), p);
+      a.aim(along(Dof::X, 0.05), p);
     }
     EXPECT_EQ(a.pending(), round < OneSideApproach::kMaxApproaches) << round;
   }
   EXPECT_EQ(a.approaches(), OneSideApproach::kMaxApproaches);
   for (int i = 0; i < 50; ++i) {
-    EXPECT_EQ(a.aim(x_at(0.05), p), PoseVector::Zero());  // given up: converges as without
+    EXPECT_EQ(a.aim(along(Dof::X, 0.05), p), PoseVector::Zero());  // given up: converges as without
   }
 }
 

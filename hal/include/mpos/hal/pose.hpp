@@ -13,6 +13,13 @@ namespace mpos {
 // Indexed by Dof: X, Y, Z (mm), A, B, C (deg).
 using PoseVector = Eigen::Matrix<double, 6, 1>;
 
+// `value` along one DOF, zero along the others.
+inline PoseVector along(Dof d, double value) {
+  PoseVector v = PoseVector::Zero();
+  v[static_cast<Eigen::Index>(d)] = value;
+  return v;
+}
+
 inline double deg_to_rad(double deg) { return deg * (M_PI / 180.0); }
 
 inline Eigen::Matrix3d rotation_abc(double a_deg, double b_deg, double c_deg) {
