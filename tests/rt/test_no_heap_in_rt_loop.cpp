@@ -122,18 +122,20 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
   // A loaded machine can stall this robot long enough for mposd to fault the motion (its
   // silence or period checks do their job), also near the end: the loop then runs on until
   // the restarted tracking has run its cycles. The heap is what this test is about: the motion is
-  // asked for again, a few times at most, and every such fault is printed.
-  constexpr int kMaxRestarts = 5;
+  // asked for again, every fault printed. A period mismatch holds until 32 packets have come on
+  // time again, and a motion asked for before that faults at once: so while the fault stands,
+  // it is asked again every kRestartSpacing packets, a bounded number of times.
+  constexpr int kMaxRestarts = 20;
+  constexpr std::uint64_t kRestartSpacing = 200;
   int restarts = 0;
-  bool restart_pending = false;  // asked again; compute has not stepped on it yet
+  std::uint64_t next_restart_ipoc = 0;  // no new request before this packet
   const std::int64_t loop_start_ns = monotonic_ns();
   for (std::uint64_t ipoc = 1;
        ipoc <= kMaxCycles && (ipoc <= kCycles || ipoc <= tracking_from + kTrackingCycles ||
                               pipeline.last_command().state != rt::LoopState::kTracking);
        ++ipoc) {
     const rt::CorrectionCommand now = pipeline.last_command();
-    restart_pending = restart_pending && now.fault != rt::FaultCode::kNone;
-    if (now.fault != rt::FaultCode::kNone && !restart_pending) {
+    if (now.fault != rt::FaultCode::kNone && ipoc >= next_restart_ipoc) {
       ASSERT_LT(restarts, kMaxRestarts) << "mposd faulted the motion " << restarts + 1
                                         << " times, last " << rt::to_string(now.fault);
       std::printf("restart %d at IPOC %llu after the fault %s (%d)\n", ++restarts,
@@ -149,7 +151,7 @@ TEST(NoHeapInRtLoop, WholePipelineOverTenThousandCycles) {
         training_rows = 0;  // the aborted training's rows do not count
         ASSERT_TRUE(pipeline.request(train));
       }
-      restart_pending = true;
+      next_restart_ipoc = ipoc + kRestartSpacing;
     }
     // The training motion takes 2 s of packets: a minute means it is stuck, said with its state.
     ASSERT_TRUE(tracking || monotonic_ns() - loop_start_ns < 60'000'000'000)
