@@ -8,8 +8,9 @@
 // force after positioning (pressing, screwing, a gripper closing, a cable pulling) pushes it
 // across the play to the other flank, up to the full backlash (about 0.15 mm on the paper's
 // robot). A tool that last moved against that force is held by the flank the force presses on,
-// and stays. This is the unidirectional positioning of machine tools; its direction is the one
-// the process then pushes the tool in (LoopParams::approach_side).
+// and stays. This is the unidirectional positioning of machine tools; its direction
+// (LoopParams::approach_side) is the one the process itself then pushes in, against the
+// reaction it puts on the tool (a press-fit going −Z: approach −Z).
 //
 // How: at the start of every positioning each configured DOF first aims past its target by
 // the overshoot, on the far side (the deviation the loop drives to is −side·overshoot instead
