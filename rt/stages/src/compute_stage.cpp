@@ -321,11 +321,11 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
 
   // A conveyor encoder is followed in every state, so that tracking starts with its velocity
   // (a part that enters at speed).
-  const PoseVector* encoder_velocity =
-      model.params.encoder_slot >= 0 && frame.sequence != 0
-          ? encoder_.update(frame, static_cast<std::uint32_t>(model.params.encoder_slot),
-                            model.params.encoder_direction)
-          : nullptr;
+  const bool has_encoder = model.params.encoder_slot >= 0;
+  if (has_encoder && frame.sequence != 0) {
+    encoder_.observe(frame, static_cast<std::uint32_t>(model.params.encoder_slot),
+                     model.params.encoder_direction);
+  }
 
   if (moving(cmd_.state) && link_.fault != LinkFault::kNone) {
     fault(FaultCode::kRobotLink, static_cast<std::size_t>(link_.fault));
@@ -404,9 +404,11 @@ const CorrectionCommand& ComputeStage::step(const ActiveModel& model, const Sign
     }
   }
   const bool feed_forward = cmd_.state == LoopState::kTracking && feed_forward_;
-  apply(controller_.increment(aimed, cmd_.offset, p, feed_forward,
-                              use_encoder_ ? encoder_velocity : nullptr, &link_.applied),
-        p, now_ns);
+  const PoseVector* encoder_velocity =
+      feed_forward && use_encoder_ && has_encoder ? encoder_.velocity() : nullptr;
+  apply(
+      controller_.increment(aimed, cmd_.offset, p, feed_forward, encoder_velocity, &link_.applied),
+      p, now_ns);
   return cmd_;
 }
 

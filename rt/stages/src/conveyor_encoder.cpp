@@ -2,11 +2,11 @@
 
 namespace mpos::rt {
 
-const PoseVector* ConveyorEncoder::update(const SignalFrame& frame, std::uint32_t slot,
-                                          const PoseVector& direction) noexcept {
+void ConveyorEncoder::observe(const SignalFrame& frame, std::uint32_t slot,
+                              const PoseVector& direction) noexcept {
   if (slot >= frame.count || !frame.valid(slot)) {
     window_.reset();
-    return nullptr;
+    return;
   }
   const std::int64_t at = frame.sample_ns[slot];
   if (window_.count() == 0) {
@@ -16,6 +16,9 @@ const PoseVector* ConveyorEncoder::update(const SignalFrame& frame, std::uint32_
   if (window_.count() == 0 || t > window_.newest_time()) {
     window_.push(t, frame.values[static_cast<Eigen::Index>(slot)] * direction);
   }
+}
+
+const PoseVector* ConveyorEncoder::velocity() noexcept {
   if (!window_.full()) {
     return nullptr;
   }

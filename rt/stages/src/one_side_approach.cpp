@@ -2,11 +2,11 @@
 
 #include <cmath>
 
+#include "mpos/hal/dof.hpp"
+
 namespace mpos::rt {
 
 namespace {
-
-constexpr Eigen::Index kRotation = 3;  // X, Y, Z at 0..2; A, B, C at 3..5
 
 // The far point counts as reached within this fraction of the overshoot, on either side: the
 // last leg is then at least three quarters of it, which takes up a play smaller than the
@@ -48,7 +48,7 @@ bool OneSideApproach::reached_far_point(const PoseVector& delta_r,
 
 bool OneSideApproach::overshot(const LoopParams& p) const noexcept {
   for (Eigen::Index d = 0; d < 6; ++d) {
-    const double tol = d >= kRotation ? p.tolerance_deg : p.tolerance_mm;
+    const double tol = is_rotational(static_cast<Dof>(d)) ? p.tolerance_deg : p.tolerance_mm;
     if (side(p, d) * smoothed_[d] > tol) {
       return true;
     }
@@ -70,7 +70,7 @@ const PoseVector& OneSideApproach::aim(const PoseVector& delta_r, const LoopPara
       if (any) {
         go_far(p);
       } else {
-        phase_ = Phase::kGivenUp;  // nothing configured: aim at the target itself
+        phase_ = Phase::kPlain;  // nothing configured
       }
       break;
     }
@@ -86,11 +86,11 @@ const PoseVector& OneSideApproach::aim(const PoseVector& delta_r, const LoopPara
         if (approaches_ < kMaxApproaches) {
           go_far(p);
         } else {
-          phase_ = Phase::kGivenUp;
+          phase_ = Phase::kPlain;
         }
       }
       break;
-    case Phase::kGivenUp:
+    case Phase::kPlain:
       break;
   }
   return aim_;

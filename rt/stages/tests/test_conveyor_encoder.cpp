@@ -26,7 +26,8 @@ TEST(ConveyorEncoder, TheSlopeOfItsReadingsAlongTheDirectionIsTheVelocity) {
   for (int k = 0; k < static_cast<int>(ConveyorEncoder::kWindow); ++k) {
     EXPECT_EQ(v, nullptr) << k;  // not before the window is full
     const double units = std::round(2.4 * k * 100.0) / 100.0;
-    v = e.update(reading(units, 1'000'000'000 + k * kCycleNs), 1, along(Dof::X, 0.5));
+    e.observe(reading(units, 1'000'000'000 + k * kCycleNs), 1, along(Dof::X, 0.5));
+    v = e.velocity();
   }
   ASSERT_NE(v, nullptr);
   EXPECT_NEAR((*v)[0], 100.0, 0.5);
@@ -39,17 +40,22 @@ TEST(ConveyorEncoder, ARepeatedSampleIsNotANewReadingAndALostOneStartsOver) {
   std::int64_t t = 0;
   double x = 0.0;
   for (std::size_t k = 0; k < ConveyorEncoder::kWindow; ++k, t += kCycleNs, x += 1.2) {
-    v = e.update(reading(x, t), 1, along(Dof::X, 1.0));
+    e.observe(reading(x, t), 1, along(Dof::X, 1.0));
+    v = e.velocity();
     // The same sample again (a compute step without a new reading) changes nothing.
-    v = e.update(reading(x, t), 1, along(Dof::X, 1.0));
+    e.observe(reading(x, t), 1, along(Dof::X, 1.0));
+    v = e.velocity();
   }
   ASSERT_NE(v, nullptr);
   EXPECT_NEAR((*v)[0], 100.0, 1e-6);
   SignalFrame lost = reading(x, t);
   lost.state[1] = SignalState::kTimeout;
-  EXPECT_EQ(e.update(lost, 1, along(Dof::X, 1.0)), nullptr);
-  EXPECT_EQ(e.update(reading(x, t + kCycleNs), 1, along(Dof::X, 1.0)), nullptr);  // refilling
-  EXPECT_EQ(e.update(reading(1.0, 0), 5, along(Dof::X, 1.0)), nullptr);  // a slot beyond the frame
+  e.observe(lost, 1, along(Dof::X, 1.0));
+  EXPECT_EQ(e.velocity(), nullptr);
+  e.observe(reading(x, t + kCycleNs), 1, along(Dof::X, 1.0));
+  EXPECT_EQ(e.velocity(), nullptr);  // refilling
+  e.observe(reading(1.0, 0), 5, along(Dof::X, 1.0));
+  EXPECT_EQ(e.velocity(), nullptr);  // a slot beyond the frame
 }
 
 }  // namespace

@@ -23,9 +23,12 @@ class ConveyorEncoder {
 
   // This cycle's frame: a new reading of the signal in `slot` (one measured later than the
   // last) joins the window; an invalid one empties it, so that a velocity never spans a gap.
-  // Returns the part's velocity (per second), or nullptr while the window is not full.
-  const PoseVector* update(const SignalFrame& frame, std::uint32_t slot,
-                           const PoseVector& direction) noexcept;
+  // Cheap, so it runs every cycle: the window is full when tracking starts.
+  void observe(const SignalFrame& frame, std::uint32_t slot, const PoseVector& direction) noexcept;
+
+  // The part's velocity (per second) fitted to the window, or nullptr while it is not full.
+  // Only tracking asks for it.
+  const PoseVector* velocity() noexcept;
 
  private:
   LineFitWindow<kWindow> window_;

@@ -56,7 +56,8 @@ class OneSideApproach {
   std::uint8_t approaches() const noexcept { return approaches_; }
 
  private:
-  enum class Phase : std::uint8_t { kStart, kFar, kLastLeg, kGivenUp };
+  // kPlain: aims at the target itself (no side configured, or the approaches given up).
+  enum class Phase : std::uint8_t { kStart, kFar, kLastLeg, kPlain };
 
   void go_far(const LoopParams& p) noexcept;
   bool reached_far_point(const PoseVector& delta_r, const LoopParams& p) const noexcept;
